@@ -1,0 +1,1 @@
+# fdm_server

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# The test command: set-up, configure, build (Release, all cores), run every test.
+# Non-zero on any failure.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cd "$here"
+bash scripts/setup.sh
+jobs=$(nproc)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j "$jobs"
+cd build
+ctest --output-on-failure -j "$jobs" --timeout 600
