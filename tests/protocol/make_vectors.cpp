@@ -1,0 +1,44 @@
+// Writes protocol/vectors/ from canonical_messages.hpp. Run only to add or deliberately change vectors:
+//   build/bin/protocol_make_vectors --out protocol/vectors
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "canonical_messages.hpp"
+#include "demfdm/protocol/any_message.hpp"
+#include "demfdm/protocol/protocol_error.hpp"
+
+namespace fs = std::filesystem;
+using namespace demfdm::protocol;
+
+static void write_file(const fs::path& p, const void* data, std::size_t n) {
+  std::ofstream f(p, std::ios::binary);
+  f.write(static_cast<const char*>(data), static_cast<std::streamsize>(n));
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+}
+
+int main(int argc, char** argv) {
+  if (argc != 3 || std::string(argv[1]) != "--out") {
+    std::fprintf(stderr, "usage: protocol_make_vectors --out DIR\n");
+    return 2;
+  }
+  const fs::path out = argv[2];
+  fs::create_directories(out / "valid");
+  fs::create_directories(out / "invalid");
+  for (const auto& c : vectors::canonical_frames()) {
+    std::vector<std::byte> bytes;
+    encode_any(c.message, c.meta, bytes);
+    write_file(out / "valid" / (c.name + ".bin"), bytes.data(), bytes.size());
+    const std::string text = describe_frame(bytes);
+    write_file(out / "valid" / (c.name + ".txt"), text.data(), text.size());
+  }
+  for (const auto& c : vectors::invalid_frames()) {
+    write_file(out / "invalid" / (c.name + ".bin"), c.bytes.data(), c.bytes.size());
+    const std::string text = fmt::format("expect: {}\nmutation: {}\n", error_code_name(c.expected), c.what);
+    write_file(out / "invalid" / (c.name + ".txt"), text.data(), text.size());
+  }
+  return 0;
+}
