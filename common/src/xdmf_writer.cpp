@@ -1,0 +1,203 @@
+#include "demfdm/common/xdmf_writer.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+namespace demfdm {
+
+namespace {
+
+std::string xml_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string dims_text(const H5Dims& dims) {
+  std::string text;
+  for (std::size_t i = 0; i < dims.size(); ++i) text += fmt::format("{}{}", i == 0 ? "" : " ", dims[i]);
+  return text;
+}
+
+std::string data_item(std::string_view h5_file, const XdmfDataRef& data, std::string_view indent) {
+  const char* number = "Float";
+  int precision = 8;
+  switch (data.number_type) {
+    case XdmfNumberType::kFloat64: number = "Float"; precision = 8; break;
+    case XdmfNumberType::kInt64: number = "Int"; precision = 8; break;
+    case XdmfNumberType::kInt32: number = "Int"; precision = 4; break;
+    case XdmfNumberType::kUInt8: number = "UChar"; precision = 1; break;
+  }
+  return fmt::format("{}<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:{}</DataItem>\n",
+                     indent, dims_text(data.dims), number, precision, xml_escape(h5_file),
+                     xml_escape(data.dataset_path));
+}
+
+void check_ref(const XdmfDataRef& data, std::string_view what) {
+  if (data.dataset_path.empty() || data.dataset_path.front() != '/') {
+    throw std::invalid_argument(fmt::format("XDMF {}: dataset path '{}' must be absolute", what, data.dataset_path));
+  }
+  if (data.dims.empty() || data.dims.size() > 2) {
+    throw std::invalid_argument(fmt::format("XDMF {}: dataset '{}' must be 1D or 2D", what, data.dataset_path));
+  }
+}
+
+const char* attribute_type_name(XdmfAttributeType type) {
+  switch (type) {
+    case XdmfAttributeType::kScalar: return "Scalar";
+    case XdmfAttributeType::kVector: return "Vector";
+    case XdmfAttributeType::kTensor6: return "Tensor6";
+    case XdmfAttributeType::kMatrix: return "Matrix";
+  }
+  return "Scalar";
+}
+
+std::string attribute_xml(std::string_view h5_file, const XdmfAttribute& attribute, std::uint64_t node_count,
+                          std::uint64_t cell_count, bool cells_allowed) {
+  const std::string what = fmt::format("attribute '{}'", attribute.name);
+  if (attribute.name.empty()) throw std::invalid_argument("XDMF attribute without a name");
+  check_ref(attribute.data, what);
+  const H5Dims& dims = attribute.data.dims;
+  const std::uint64_t components = dims.size() == 2 ? dims[1] : 1;
+  bool shape_ok = true;
+  switch (attribute.type) {
+    case XdmfAttributeType::kScalar: shape_ok = components == 1; break;
+    case XdmfAttributeType::kVector: shape_ok = dims.size() == 2 && (components == 2 || components == 3); break;
+    case XdmfAttributeType::kTensor6: shape_ok = dims.size() == 2 && components == 6; break;
+    case XdmfAttributeType::kMatrix: shape_ok = dims.size() == 2 && components >= 1; break;
+  }
+  if (!shape_ok) {
+    throw std::invalid_argument(fmt::format("XDMF {}: dims {{{}}} do not fit attribute type {}", what,
+                                            dims_text(dims), attribute_type_name(attribute.type)));
+  }
+  const bool on_cells = attribute.center == XdmfCenter::kCell;
+  if (on_cells && !cells_allowed) {
+    throw std::invalid_argument(fmt::format("XDMF {}: particle attributes must be node-centred", what));
+  }
+  const std::uint64_t expected = on_cells ? cell_count : node_count;
+  if (dims[0] != expected) {
+    throw std::invalid_argument(fmt::format("XDMF {}: {} rows but the grid has {} {}", what, dims[0], expected,
+                                            on_cells ? "cells" : "nodes"));
+  }
+  std::string xml = fmt::format("        <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"{}\">\n",
+                                xml_escape(attribute.name), attribute_type_name(attribute.type),
+                                on_cells ? "Cell" : "Node");
+  xml += data_item(h5_file, attribute.data, "          ");
+  xml += "        </Attribute>\n";
+  return xml;
+}
+
+std::string document_head(std::string_view series_name) {
+  return fmt::format(
+      "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+      "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n"
+      "  <Domain>\n"
+      "    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+      xml_escape(series_name));
+}
+
+const char* document_tail() {
+  return "    </Grid>\n"
+         "  </Domain>\n"
+         "</Xdmf>\n";
+}
+
+}  // namespace
+
+std::string particle_series_xdmf(std::string_view h5_file, std::string_view series_name,
+                                 const std::vector<XdmfParticleStep>& steps) {
+  std::string xml = document_head(series_name);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const XdmfParticleStep& step = steps[i];
+    check_ref(step.positions, "particle positions");
+    if (step.positions.dims.size() != 2 || (step.positions.dims[1] != 2 && step.positions.dims[1] != 3)) {
+      throw std::invalid_argument(fmt::format("XDMF particle positions '{}' must have dims {{N, 2}} or {{N, 3}}",
+                                              step.positions.dataset_path));
+    }
+    const std::uint64_t count = step.positions.dims[0];
+    xml += fmt::format("      <Grid Name=\"{}_{:06d}\" GridType=\"Uniform\">\n", xml_escape(series_name), i);
+    xml += fmt::format("        <Time Value=\"{:.17g}\"/>\n", step.time);
+    xml += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\"/>\n",
+                       count);
+    xml += fmt::format("        <Geometry GeometryType=\"{}\">\n", step.positions.dims[1] == 2 ? "XY" : "XYZ");
+    xml += data_item(h5_file, step.positions, "          ");
+    xml += "        </Geometry>\n";
+    for (const auto& attribute : step.attributes) xml += attribute_xml(h5_file, attribute, count, count, false);
+    xml += "      </Grid>\n";
+  }
+  xml += document_tail();
+  return xml;
+}
+
+std::string quad_grid_series_xdmf(std::string_view h5_file, std::string_view series_name,
+                                  const std::vector<XdmfQuadGridStep>& steps) {
+  std::string xml = document_head(series_name);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const XdmfQuadGridStep& step = steps[i];
+    check_ref(step.node_positions, "grid node positions");
+    check_ref(step.quads, "grid quadrilaterals");
+    if (step.node_positions.dims.size() != 2 || step.node_positions.dims[1] != 2 ||
+        step.node_positions.number_type != XdmfNumberType::kFloat64) {
+      throw std::invalid_argument(fmt::format("XDMF grid node positions '{}' must be Float64 with dims {{nodes, 2}}",
+                                              step.node_positions.dataset_path));
+    }
+    if (step.quads.dims.size() != 2 || step.quads.dims[1] != 4 ||
+        (step.quads.number_type != XdmfNumberType::kInt64 && step.quads.number_type != XdmfNumberType::kInt32)) {
+      throw std::invalid_argument(fmt::format("XDMF grid quadrilaterals '{}' must be integers with dims {{cells, 4}}",
+                                              step.quads.dataset_path));
+    }
+    const std::uint64_t nodes = step.node_positions.dims[0];
+    const std::uint64_t cells = step.quads.dims[0];
+    xml += fmt::format("      <Grid Name=\"{}_{:06d}\" GridType=\"Uniform\">\n", xml_escape(series_name), i);
+    xml += fmt::format("        <Time Value=\"{:.17g}\"/>\n", step.time);
+    xml += fmt::format("        <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"{}\">\n", cells);
+    xml += data_item(h5_file, step.quads, "          ");
+    xml += "        </Topology>\n";
+    xml += "        <Geometry GeometryType=\"XY\">\n";
+    xml += data_item(h5_file, step.node_positions, "          ");
+    xml += "        </Geometry>\n";
+    for (const auto& attribute : step.attributes) xml += attribute_xml(h5_file, attribute, nodes, cells, true);
+    xml += "      </Grid>\n";
+  }
+  xml += document_tail();
+  return xml;
+}
+
+void write_text_file_atomically(const std::string& path, std::string_view text) {
+  const std::string temporary = fmt::format("{}.tmp{}", path, static_cast<long>(::getpid()));
+  std::FILE* out = std::fopen(temporary.c_str(), "wb");
+  if (out == nullptr) {
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", temporary, std::strerror(errno)));
+  }
+  const bool written = std::fwrite(text.data(), 1, text.size(), out) == text.size();
+  const int saved_errno = errno;
+  const bool closed = std::fclose(out) == 0;
+  if (!written || !closed) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", temporary, std::strerror(written ? errno : saved_errno)));
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int rename_errno = errno;
+    std::remove(temporary.c_str());
+    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", temporary, path, std::strerror(rename_errno)));
+  }
+}
+
+}  // namespace demfdm
