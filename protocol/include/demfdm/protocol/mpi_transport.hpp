@@ -1,0 +1,54 @@
+#pragma once
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "demfdm/protocol/address.hpp"
+#include "demfdm/protocol/protocol_error.hpp"
+#include "demfdm/protocol/transport.hpp"
+
+namespace demfdm::protocol {
+
+// Frames as MPI messages between two ranks of MPI_COMM_WORLD, for an MPMD job
+// (`mpirun -np 1 dem_server ... : -np 1 fdm_server ...`). One frame is one MPI_BYTE message; a message of
+// zero bytes means "closed" (a real frame has at least a header). Each transport a process opens to a peer
+// uses its own tag, counted from the first transport on, so frames of an earlier, closed transport cannot
+// leak into a later one; both sides must open their transports in the same order.
+//
+// MPI is initialised on first use (MPI_Init_thread, MPI_THREAD_SERIALIZED) and finalised at process exit,
+// so a TCP or Unix run never touches MPI. Waiting is MPI_Iprobe/MPI_Test polling with a short sleep
+// back-off (at most 200 us) up to the deadline: MPI has no receive with a time-out.
+class MpiTransport final : public Transport {
+ public:
+  MpiTransport(int peer_rank, int tag, const TransportOptions& options, std::string description);
+  ~MpiTransport() override;
+
+  void send_frame(std::span<const std::byte> frame) override;
+  void receive_frame(std::vector<std::byte>& frame, std::chrono::milliseconds timeout) override;
+  void close() override;
+  std::string describe() const override;
+
+  int peer_rank() const noexcept { return peer_rank_; }
+
+ private:
+  void send_bytes(const std::byte* data, std::size_t size);
+  [[noreturn]] void fail_receive(ErrorCode code, std::string message, std::uint64_t cycle);
+
+  int peer_rank_;
+  int tag_;
+  TransportOptions options_;
+  std::string description_;
+  std::optional<ProtocolError> receive_failure_;
+  bool closed_ = false;
+  bool peer_closed_ = false;
+};
+
+// Initialises MPI if nobody has yet; returns this process's rank in MPI_COMM_WORLD.
+int ensure_mpi_initialized();
+
+// Opens the transport for `mpi://` (the other rank of a 2-rank world) or `mpi://RANK`. Throws AddressError
+// when the world does not fit (e.g. started without mpirun, or the rank is out of range or our own).
+std::unique_ptr<MpiTransport> open_mpi_transport(const Address& address, const TransportOptions& options = {});
+
+}  // namespace demfdm::protocol
