@@ -152,9 +152,9 @@ template <typename ReadFn>
 std::string read_string_value(hid_t stored_type, ReadFn read, std::string_view what, std::string_view file) {
   const htri_t is_variable = H5Tis_variable_str(stored_type);
   check_status(is_variable < 0 ? -1 : 0, what, file);
+  // The memory type copies the stored one (size, padding, character set), so no conversion is needed.
+  Handle memory_type(check_id(H5Tcopy(stored_type), what, file), H5Tclose);
   if (is_variable > 0) {
-    Handle memory_type(check_id(H5Tcopy(H5T_C_S1), what, file), H5Tclose);
-    check_status(H5Tset_size(memory_type.get(), H5T_VARIABLE), what, file);
     char* value = nullptr;
     check_status(read(memory_type.get(), &value), what, file);
     std::string text = value != nullptr ? value : "";
@@ -163,8 +163,6 @@ std::string read_string_value(hid_t stored_type, ReadFn read, std::string_view w
   }
   const std::size_t size = H5Tget_size(stored_type);
   if (size == 0) h5_detail::fail(what, file);
-  Handle memory_type(check_id(H5Tcopy(H5T_C_S1), what, file), H5Tclose);
-  check_status(H5Tset_size(memory_type.get(), size), what, file);
   std::string buffer(size, '\0');
   check_status(read(memory_type.get(), buffer.data()), what, file);
   const std::size_t end = buffer.find('\0');
