@@ -1,0 +1,272 @@
+#include "demfdm/dem/assembly_generation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace demfdm::dem {
+
+namespace {
+
+double polygon_area(const std::vector<double>& x, const std::vector<double>& y) {
+  double twice = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const std::size_t n = (k + 1) % x.size();
+    twice += x[k] * y[n] - x[n] * y[k];
+  }
+  return 0.5 * std::fabs(twice);
+}
+
+bool point_in_polygon(const std::vector<double>& px, const std::vector<double>& py, double x, double y) {
+  bool in = false;
+  for (std::size_t k = 0, j = px.size() - 1; k < px.size(); j = k++) {
+    if ((py[k] > y) != (py[j] > y) && x < (px[j] - px[k]) * (y - py[k]) / (py[j] - py[k]) + px[k]) in = !in;
+  }
+  return in;
+}
+
+double distance_to_boundary(const std::vector<double>& px, const std::vector<double>& py, double x, double y) {
+  double best = std::numeric_limits<double>::max();
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    const std::size_t n = (k + 1) % px.size();
+    const double ex = px[n] - px[k], ey = py[n] - py[k];
+    const double len2 = ex * ex + ey * ey;
+    const double t = len2 > 0.0 ? std::clamp(((x - px[k]) * ex + (y - py[k]) * ey) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(x - px[k] - t * ex, y - py[k] - t * ey));
+  }
+  return best;
+}
+
+// Random sequential placement without overlap in a region given by `accept(x, y, r)` within a bounding box,
+// checked against already placed discs (and the model's existing balls) on a cell grid.
+class NonOverlappingPlacer {
+ public:
+  NonOverlappingPlacer(double x0, double y0, double x1, double y1, double rmax, const BallState& existing)
+      : x0_(x0), y0_(y0), cell_(2.0 * rmax) {
+    nx_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((x1 - x0) / cell_)));
+    ny_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((y1 - y0) / cell_)));
+    if (nx_ * ny_ > 50'000'000) throw std::invalid_argument("placement region too large for the grain size");
+    cells_.resize(nx_ * ny_);
+    for (std::size_t i = 0; i < existing.size(); ++i) {
+      if (existing.radius[i] <= rmax) insert(existing.x[i], existing.y[i], existing.radius[i]);
+      else big_.push_back({existing.x[i], existing.y[i], existing.radius[i]});
+    }
+  }
+  bool free(double x, double y, double r) const {
+    const long cx = column(x), cy = row(y);
+    for (long j = cy - 1; j <= cy + 1; ++j) {
+      for (long i = cx - 1; i <= cx + 1; ++i) {
+        if (i < 0 || j < 0 || i >= static_cast<long>(nx_) || j >= static_cast<long>(ny_)) continue;
+        for (const Disc& d : cells_[static_cast<std::size_t>(j) * nx_ + static_cast<std::size_t>(i)]) {
+          if (std::hypot(d.x - x, d.y - y) < d.r + r) return false;
+        }
+      }
+    }
+    for (const Disc& d : big_) {
+      if (std::hypot(d.x - x, d.y - y) < d.r + r) return false;
+    }
+    return true;
+  }
+  void insert(double x, double y, double r) {
+    const long cx = column(x), cy = row(y);
+    if (cx < 0 || cy < 0 || cx >= static_cast<long>(nx_) || cy >= static_cast<long>(ny_)) return;
+    cells_[static_cast<std::size_t>(cy) * nx_ + static_cast<std::size_t>(cx)].push_back({x, y, r});
+  }
+
+ private:
+  struct Disc { double x, y, r; };
+  long column(double x) const { return static_cast<long>(std::floor((x - x0_) / cell_)); }
+  long row(double y) const { return static_cast<long>(std::floor((y - y0_) / cell_)); }
+  double x0_, y0_, cell_;
+  std::size_t nx_ = 1, ny_ = 1;
+  std::vector<std::vector<Disc>> cells_;
+  std::vector<Disc> big_;
+};
+
+// Draws radii until their total area reaches `solid_area`.
+std::vector<double> draw_radii(const Gradation& g, double solid_area, std::uint64_t max_balls, RandomStream& random) {
+  std::vector<double> radii;
+  double area = 0.0;
+  while (area < solid_area) {
+    if (radii.size() >= max_balls) {
+      throw std::invalid_argument(fmt::format("assembly would need more than {} balls (max_balls)", max_balls));
+    }
+    const double r = sample_radius(g, random);
+    radii.push_back(r);
+    area += std::numbers::pi * r * r;
+  }
+  // Largest first: big grains are placed while there is still room.
+  std::sort(radii.begin(), radii.end(), [](double a, double b) { return a > b; });
+  return radii;
+}
+
+// Runs `body` with every friction coefficient zero, then restores the materials.
+template <typename Body>
+void without_friction(Model& model, Body body) {
+  const std::vector<BallMaterial> balls = model.ball_materials();
+  const std::vector<WallMaterial> walls = model.wall_materials();
+  for (BallMaterial& m : model.ball_materials()) m.friction = 0.0;
+  for (WallMaterial& m : model.wall_materials()) m.friction = 0.0;
+  model.refresh_materials();
+  body();
+  model.ball_materials() = balls;
+  model.wall_materials() = walls;
+  model.refresh_materials();
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> generate_by_radius_expansion(Model& model, const RadiusExpansion& spec,
+                                                        RandomStream& random) {
+  validate(spec.gradation);
+  if (spec.polygon_x.size() < 3 || spec.polygon_x.size() != spec.polygon_y.size()) {
+    throw std::invalid_argument("radius expansion: the polygon needs at least 3 vertices with x and y each");
+  }
+  if (!(spec.porosity > 0.0 && spec.porosity < 1.0)) {
+    throw std::invalid_argument(fmt::format("radius expansion: porosity {} must be in (0, 1)", spec.porosity));
+  }
+  if (!(spec.initial_scale > 0.0 && spec.initial_scale <= 1.0) || !(spec.growth_per_step > 1.0)) {
+    throw std::invalid_argument("radius expansion: need 0 < initial_scale <= 1 and growth_per_step > 1");
+  }
+  const double area = polygon_area(spec.polygon_x, spec.polygon_y);
+  const std::vector<double> radii = draw_radii(spec.gradation, (1.0 - spec.porosity) * area, spec.max_balls, random);
+  const double x0 = *std::min_element(spec.polygon_x.begin(), spec.polygon_x.end());
+  const double x1 = *std::max_element(spec.polygon_x.begin(), spec.polygon_x.end());
+  const double y0 = *std::min_element(spec.polygon_y.begin(), spec.polygon_y.end());
+  const double y1 = *std::max_element(spec.polygon_y.begin(), spec.polygon_y.end());
+  const double scale = spec.initial_scale;
+  NonOverlappingPlacer placer(x0, y0, x1, y1, scale * largest_radius(spec.gradation), model.balls());
+  std::vector<std::uint32_t> ids;
+  const std::uint64_t max_attempts = 20000;
+  for (double r_final : radii) {
+    const double r = scale * r_final;
+    bool placed = false;
+    for (std::uint64_t attempt = 0; attempt < max_attempts && !placed; ++attempt) {
+      const double x = random.uniform(x0, x1), y = random.uniform(y0, y1);
+      if (!point_in_polygon(spec.polygon_x, spec.polygon_y, x, y)) continue;
+      if (distance_to_boundary(spec.polygon_x, spec.polygon_y, x, y) < r) continue;
+      if (!placer.free(x, y, r)) continue;
+      placer.insert(x, y, r);
+      ids.push_back(model.add_ball(x, y, r, spec.material));
+      placed = true;
+    }
+    if (!placed) {
+      throw std::runtime_error(fmt::format("radius expansion: could not place ball {} of {} without overlap in {} "
+                                           "attempts; lower initial_scale or raise the porosity",
+                                           ids.size() + 1, radii.size(), max_attempts));
+    }
+  }
+  // Grow all new balls together. Model::scale_radii scales every ball; only the new ones may grow, so the
+  // growth is applied per ball here.
+  std::vector<char> is_new(model.balls().size(), 0);
+  {
+    const std::uint32_t first_new = ids.empty() ? 0 : ids.front();
+    for (std::size_t i = 0; i < model.balls().size(); ++i) is_new[i] = model.balls().id[i] >= first_new ? 1 : 0;
+  }
+  without_friction(model, [&] {
+    double current = scale;
+    while (current < 1.0) {
+      const double factor = std::min(spec.growth_per_step, 1.0 / current);
+      BallState& b = model.balls();
+      const double thickness = model.settings().thickness;
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        if (ids.empty() || b.id[i] < ids.front()) continue;
+        const double r = b.radius[i] * factor;
+        const double mass = model.ball_materials()[b.material[i]].density * std::numbers::pi * r * r * thickness;
+        b.radius[i] = r;
+        b.mass[i] = mass;
+        b.inv_mass[i] = 1.0 / mass;
+        b.inv_inertia[i] = 2.0 / (mass * r * r);
+      }
+      model.invalidate_neighbours();
+      current *= factor;
+      if (current > 1.0 - 1e-12) current = 1.0;
+      model.run(spec.cycles_per_step);
+    }
+    model.settle(spec.equilibrium_ratio, spec.max_equilibrium_cycles);
+  });
+  model.settle(spec.equilibrium_ratio, spec.max_equilibrium_cycles);
+  return ids;
+}
+
+std::vector<std::uint32_t> generate_by_layered_deposition(Model& model, const LayeredDeposition& spec,
+                                                          RandomStream& random) {
+  validate(spec.gradation);
+  if (!(model.settings().gravity_y < 0.0)) {
+    throw std::invalid_argument("layered deposition needs gravity along -y (gravity_y < 0)");
+  }
+  if (!(spec.x_max > spec.x_min) || !(spec.height > 0.0) || spec.layers < 1) {
+    throw std::invalid_argument(fmt::format("layered deposition: need x_max > x_min, height > 0 and layers >= 1 "
+                                            "(got x_min = {}, x_max = {}, height = {}, layers = {})",
+                                            spec.x_min, spec.x_max, spec.height, spec.layers));
+  }
+  const double width = spec.x_max - spec.x_min;
+  const double rmax = largest_radius(spec.gradation);
+  if (width < 4.0 * rmax) {
+    throw std::invalid_argument(fmt::format("layered deposition: bore width {} is less than two largest grains ({})",
+                                            width, 4.0 * rmax));
+  }
+  const double layer_height = spec.height / spec.layers;
+  std::vector<std::uint32_t> ids;
+  for (int layer = 0; layer < spec.layers; ++layer) {
+    double surface = spec.y_bottom;
+    const BallState& b = model.balls();
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      if (b.x[i] >= spec.x_min && b.x[i] <= spec.x_max) surface = std::max(surface, b.y[i] + b.radius[i]);
+    }
+    const std::vector<double> radii =
+        draw_radii(spec.gradation, (1.0 - spec.porosity) * width * layer_height, spec.max_balls, random);
+    double solid = 0.0;
+    for (double r : radii) solid += std::numbers::pi * r * r;
+    // Loose placement at about 40 % solid fraction in a strip above the surface.
+    double strip = solid / (0.4 * width) + 2.0 * rmax;
+    std::size_t next = 0;
+    for (int widen = 0; widen < 8 && next < radii.size(); ++widen, strip *= 1.5) {
+      const double y_lo = surface + 0.1 * rmax, y_hi = surface + strip;
+      NonOverlappingPlacer placer(spec.x_min, y_lo - 2.0 * rmax, spec.x_max, y_hi + 2.0 * rmax, rmax, model.balls());
+      for (; next < radii.size(); ++next) {
+        const double r = radii[next];
+        bool placed = false;
+        for (int attempt = 0; attempt < 2000 && !placed; ++attempt) {
+          const double x = random.uniform(spec.x_min + r, spec.x_max - r);
+          const double y = random.uniform(y_lo + r, y_hi - r);
+          if (!placer.free(x, y, r)) continue;
+          placer.insert(x, y, r);
+          ids.push_back(model.add_ball(x, y, r, spec.material));
+          placed = true;
+        }
+        if (!placed) break;  // strip full: widen it and go on
+      }
+    }
+    if (next < radii.size()) {
+      throw std::runtime_error(fmt::format("layered deposition: layer {} could not place {} of {} balls", layer + 1,
+                                           radii.size() - next, radii.size()));
+    }
+    model.settle(spec.settle_ratio, spec.max_settle_cycles);
+    // Tamp with a temporary servo plate just above the layer.
+    double top = spec.y_bottom;
+    for (std::size_t i = 0; i < model.balls().size(); ++i) {
+      const BallState& bb = model.balls();
+      if (bb.x[i] >= spec.x_min && bb.x[i] <= spec.x_max) top = std::max(top, bb.y[i] + bb.radius[i]);
+    }
+    const double gap = 0.05 * rmax;
+    const std::size_t plate = model.add_wall("tamping plate", {spec.x_min, spec.x_max}, {top + gap, top + gap},
+                                             {{0u, 1u}}, spec.plate_material);
+    WallGroup& g = model.walls().groups[plate];
+    g.motion = WallMotion::kServo;
+    g.servo_target_stress = spec.tamp_stress;
+    g.servo_direction_x = 0.0;
+    g.servo_direction_y = -1.0;
+    g.servo_max_speed = 0.2 * rmax / model.critical_timestep() * 0.01;
+    model.run(spec.tamp_cycles);
+    model.remove_wall(plate);
+    model.settle(spec.settle_ratio, spec.max_settle_cycles);
+  }
+  return ids;
+}
+
+}  // namespace demfdm::dem

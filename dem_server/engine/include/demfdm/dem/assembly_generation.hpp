@@ -1,0 +1,54 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "demfdm/dem/gradation.hpp"
+#include "demfdm/dem/model.hpp"
+#include "demfdm/dem/random_stream.hpp"
+
+namespace demfdm::dem {
+
+// Radius expansion (PFC's method) inside a simple polygon: radii are drawn until their area makes the target
+// porosity, balls are placed without overlap at a fraction of their size, then all radii are grown in small steps
+// with contact friction off, cycling after each step, and the assembly is cycled to equilibrium. The walls that
+// hold the balls must already be in the model.
+struct RadiusExpansion {
+  std::vector<double> polygon_x, polygon_y;  // counter-clockwise or clockwise, no self-intersection
+  Gradation gradation;
+  double porosity = 0.16;           // target 2D porosity (area of voids / area of the polygon)
+  std::uint8_t material = 0;
+  double initial_scale = 0.6;       // radii at placement, relative to the final ones
+  double growth_per_step = 1.01;    // radius factor per expansion step
+  std::uint64_t cycles_per_step = 40;
+  double equilibrium_ratio = 1e-3;  // unbalanced force ratio that ends the final cycling
+  std::uint64_t max_equilibrium_cycles = 20000;
+  std::uint64_t max_balls = 2000000;
+};
+
+// Returns the ids of the new balls.
+std::vector<std::uint32_t> generate_by_radius_expansion(Model& model, const RadiusExpansion& spec,
+                                                        RandomStream& random);
+
+// Layer-by-layer deposition under gravity with compaction, the way a stone column is built: each layer's balls
+// are placed loosely above the current surface, settle under gravity, and are tamped by a temporary servo plate
+// pressing at `tamp_stress`, which is then removed. Needs gravity along -y in the model settings.
+struct LayeredDeposition {
+  double x_min = 0.0, x_max = 0.0;  // bore between the walls
+  double y_bottom = 0.0;            // bore floor
+  double height = 0.0;              // target height of the compacted column
+  int layers = 5;
+  Gradation gradation;
+  double porosity = 0.18;           // expected compacted porosity (sets how many balls a layer gets)
+  std::uint8_t material = 0;
+  std::uint8_t plate_material = 0;
+  double tamp_stress = 50e3;        // Pa
+  double settle_ratio = 5e-3;
+  std::uint64_t max_settle_cycles = 20000;
+  std::uint64_t tamp_cycles = 3000;
+  std::uint64_t max_balls = 2000000;
+};
+
+std::vector<std::uint32_t> generate_by_layered_deposition(Model& model, const LayeredDeposition& spec,
+                                                          RandomStream& random);
+
+}  // namespace demfdm::dem

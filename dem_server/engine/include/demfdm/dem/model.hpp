@@ -1,0 +1,125 @@
+#pragma once
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "demfdm/dem/ball_state.hpp"
+#include "demfdm/dem/contact_history.hpp"
+#include "demfdm/dem/contact_parameters.hpp"
+#include "demfdm/dem/contact_report.hpp"
+#include "demfdm/dem/energy_budget.hpp"
+#include "demfdm/dem/model_settings.hpp"
+#include "demfdm/dem/neighbour_list.hpp"
+#include "demfdm/dem/wall_state.hpp"
+
+namespace demfdm::dem {
+
+// What the last cycle measured, cheap to read every cycle.
+struct CycleReport {
+  double timestep = 0.0;
+  double max_overlap_ratio = 0.0;
+  std::uint32_t ball_contacts = 0, wall_contacts = 0;
+};
+
+// A 2D disk assembly with walls: owns the state arrays and runs the cycle
+//   rebuild neighbours if needed -> wall velocities -> contact forces -> law of motion -> move wall nodes -> checks.
+// The physics lives in the kernels (ball_contact_kernel, wall_contact_kernel, motion_integrator); this class only
+// sequences them and keeps the bookkeeping (history across rebuilds, energy, instability checks).
+class Model {
+ public:
+  Model(ModelSettings settings, std::vector<BallMaterial> ball_materials, std::vector<WallMaterial> wall_materials);
+
+  // Set-up. Adding or removing entities invalidates the neighbour list (rebuilt at the next cycle).
+  std::uint32_t add_ball(double x, double y, double radius, std::uint8_t material = 0);
+  std::size_t add_wall(const std::string& name, const std::vector<double>& node_x, const std::vector<double>& node_y,
+                       const std::vector<std::pair<std::uint32_t, std::uint32_t>>& segments,
+                       std::uint8_t material = 0);
+  void remove_wall(std::size_t group);
+  // Multiplies every radius by `factor`, updating masses and inertias (radius expansion).
+  void scale_radii(double factor);
+  // Keeps the balls whose keep[index] is non-zero; contact histories of the survivors are kept.
+  void remove_balls(const std::vector<char>& keep);
+
+  // One cycle with the automatic or fixed step, or with the given step (the coupled run's). Returns the step used.
+  double cycle();
+  double cycle(double dt);
+  void run(std::uint64_t cycles);
+
+  // Cycles until the unbalanced force ratio falls below `ratio` (tested every `interval` cycles) or `max_cycles`
+  // pass; returns the cycles run.
+  std::uint64_t settle(double ratio, std::uint64_t max_cycles, std::uint64_t interval = 100);
+
+  BallState& balls() { return balls_; }
+  const BallState& balls() const { return balls_; }
+  WallSystem& walls() { return walls_; }
+  const WallSystem& walls() const { return walls_; }
+  ModelSettings& settings() { return settings_; }
+  const ModelSettings& settings() const { return settings_; }
+  std::vector<BallMaterial>& ball_materials() { return ball_materials_; }
+  std::vector<WallMaterial>& wall_materials() { return wall_materials_; }
+  // Call after editing materials in place.
+  void refresh_materials();
+
+  std::uint64_t cycle_count() const { return cycle_; }
+  double time() const { return time_; }
+  const CycleReport& last_cycle() const { return report_; }
+  // Critical step estimate for the current contacts (rebuilds the neighbour list first if needed).
+  double critical_timestep();
+  // Index of the ball with permanent id `id`, or npos.
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  std::size_t index_of(std::uint32_t id) const;
+
+  // Measurements (computed on demand).
+  EnergyState energy_state() const;
+  const EnergyBudget& energy_budget() const { return budget_; }
+  ContactReport contacts() const;
+  // Mean |net force| over balls (contact + body forces) / mean |contact force| over contacts (PFC's ratio).
+  double unbalanced_force_ratio();
+
+  // Marks the neighbour list stale (e.g. after moving balls or wall nodes by hand).
+  void invalidate_neighbours() { needs_rebuild_ = true; }
+  const NeighbourList& neighbours() const { return list_; }
+  const WallContactList& wall_contacts() const { return wall_contacts_; }
+
+  // Checkpoint of the complete state; a loaded model continues bitwise identically.
+  void save(std::ostream& out) const;
+  static Model load(std::istream& in);
+
+ private:
+  void rebuild();
+  void update_wall_velocities(double dt);
+  void measure_wall_groups();
+  void check_energy_growth();
+  void reset_energy_reference() { energy_reference_valid_ = false; }
+
+  ModelSettings settings_;
+  std::vector<BallMaterial> ball_materials_;
+  std::vector<WallMaterial> wall_materials_;
+  PairParameterTable pair_table_;
+  std::vector<PairParameters> wall_parameters_;
+
+  BallState balls_;
+  WallSystem walls_;
+  NeighbourList list_;
+  BallPairHistory history_;
+  WallContactList wall_contacts_, wall_contacts_scratch_;
+  HistoryByIds pending_history_;  // histories saved by remove_balls, restored at the next rebuild
+  bool history_pending_ = false;
+  std::vector<std::uint32_t> index_of_id_;
+  std::uint32_t next_id_ = 0;
+
+  bool needs_rebuild_ = true;
+  std::uint64_t cycle_ = 0;
+  double time_ = 0.0;
+  double timestep_ = 0.0;
+  double critical_timestep_ = 0.0;
+  CycleReport report_;
+  EnergyBudget budget_;
+  bool walls_moved_since_check_ = false;
+  bool energy_reference_valid_ = false;
+  double energy_reference_ = 0.0;
+};
+
+}  // namespace demfdm::dem

@@ -1,0 +1,24 @@
+#pragma once
+#include <vector>
+
+#include "demfdm/dem/ball_contact_kernel.hpp"
+#include "demfdm/dem/wall_state.hpp"
+
+namespace demfdm::dem {
+
+// Ball–wall contacts with closest-feature logic over the connected segment chain, so a ball crossing a joint
+// feels no force jump and keeps its shear history:
+//  - edge contact with segment s when the ball centre projects strictly inside s (0 < t < 1);
+//  - vertex contact with node v when the centre projects outside every candidate segment incident to v at v
+//    (the vertex's own Voronoi region; otherwise an adjacent edge shadows it); one contact per node per ball;
+//  - history passes from the previous cycle's contact with the same feature, else with an adjacent feature
+//    (edge <-> its nodes, edge <-> edge sharing a node).
+// Accumulates on each segment the force the balls exert and its moment about the segment midpoint; an edge
+// contact goes to its segment only, a vertex contact is split evenly over the node's segments.
+// `previous` holds the previous cycle's contacts (ball indices of the current order), `contacts` receives this
+// cycle's.
+void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourList& list,
+                         const std::vector<PairParameters>& wall_parameters, const WallContactList& previous,
+                         WallContactList& contacts, double dt, const ContactFeatures& features, ContactPassResult& result);
+
+}  // namespace demfdm::dem

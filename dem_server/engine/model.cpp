@@ -1,0 +1,535 @@
+#include "demfdm/dem/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "demfdm/dem/ball_contact_kernel.hpp"
+#include "demfdm/dem/critical_timestep.hpp"
+#include "demfdm/dem/instability_error.hpp"
+#include "demfdm/dem/motion_integrator.hpp"
+#include "demfdm/dem/wall_contact_kernel.hpp"
+
+namespace demfdm::dem {
+
+Model::Model(ModelSettings settings, std::vector<BallMaterial> ball_materials,
+             std::vector<WallMaterial> wall_materials)
+    : settings_(settings), ball_materials_(std::move(ball_materials)), wall_materials_(std::move(wall_materials)) {
+  if (ball_materials_.empty()) ball_materials_.emplace_back();
+  if (wall_materials_.empty()) wall_materials_.emplace_back();
+  if (ball_materials_.size() > 255 || wall_materials_.size() > 255) {
+    throw std::invalid_argument("at most 255 ball materials and 255 wall materials");
+  }
+  refresh_materials();
+  finalise_topology(walls_);
+}
+
+void Model::refresh_materials() {
+  pair_table_ = make_pair_table(ball_materials_);
+  wall_parameters_.clear();
+  for (const WallMaterial& w : wall_materials_) wall_parameters_.push_back(wall_pair_parameters(w));
+  needs_rebuild_ = true;
+}
+
+std::uint32_t Model::add_ball(double x, double y, double radius, std::uint8_t material) {
+  if (!(radius > 0.0) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(radius)) {
+    throw std::invalid_argument(fmt::format("ball at ({}, {}) with radius {}: position must be finite and radius > 0",
+                                            x, y, radius));
+  }
+  if (material >= ball_materials_.size()) {
+    throw std::invalid_argument(fmt::format("ball material {} does not exist ({} defined)", material,
+                                            ball_materials_.size()));
+  }
+  if (next_id_ == 0xffffffffu) throw std::length_error("ball id space exhausted");
+  // Keep the history of existing pairs across the change of ball count.
+  if (!history_pending_ && !list_.first.empty() && list_.first.size() == history_.shear_force.size()) {
+    pending_history_ = collect_history(balls_, list_, history_);
+    history_pending_ = true;
+  }
+  const std::uint32_t id = next_id_++;
+  append_ball(balls_, id, x, y, radius, ball_materials_[material].density, settings_.thickness, material);
+  needs_rebuild_ = true;
+  reset_energy_reference();
+  return id;
+}
+
+void Model::scale_radii(double factor) {
+  if (!(factor > 0.0) || !std::isfinite(factor)) throw std::invalid_argument("scale_radii: factor must be > 0");
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    const double r = balls_.radius[i] * factor;
+    const double mass = ball_materials_[balls_.material[i]].density * std::numbers::pi * r * r * settings_.thickness;
+    balls_.radius[i] = r;
+    balls_.mass[i] = mass;
+    balls_.inv_mass[i] = 1.0 / mass;
+    balls_.inv_inertia[i] = 2.0 / (mass * r * r);
+  }
+  needs_rebuild_ = true;
+  reset_energy_reference();
+}
+
+void Model::remove_balls(const std::vector<char>& keep) {
+  if (keep.size() != balls_.size()) throw std::invalid_argument("remove_balls: mask size differs from ball count");
+  std::vector<std::uint32_t> order;
+  std::vector<std::uint32_t> new_index(balls_.size(), 0xffffffffu);
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    if (keep[i]) {
+      new_index[i] = static_cast<std::uint32_t>(order.size());
+      order.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  if (order.size() == balls_.size()) return;
+  if (!history_pending_ && list_.first.size() == history_.shear_force.size()) {
+    pending_history_ = collect_history(balls_, list_, history_);
+    history_pending_ = true;
+  }
+  permute_balls(balls_, order);
+  WallContactList kept;
+  for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
+    const std::uint32_t b = new_index[wall_contacts_.ball[c]];
+    if (b == 0xffffffffu) continue;
+    kept.ball.push_back(b);
+    kept.feature.push_back(wall_contacts_.feature[c]);
+    kept.shear_force.push_back(wall_contacts_.shear_force[c]);
+    kept.rolling_moment.push_back(wall_contacts_.rolling_moment[c]);
+    kept.normal_force.push_back(wall_contacts_.normal_force[c]);
+    kept.overlap.push_back(wall_contacts_.overlap[c]);
+    kept.point_x.push_back(wall_contacts_.point_x[c]);
+    kept.point_y.push_back(wall_contacts_.point_y[c]);
+    kept.normal_x.push_back(wall_contacts_.normal_x[c]);
+    kept.normal_y.push_back(wall_contacts_.normal_y[c]);
+  }
+  wall_contacts_ = std::move(kept);
+  needs_rebuild_ = true;
+  reset_energy_reference();
+}
+
+std::size_t Model::add_wall(const std::string& name, const std::vector<double>& node_x,
+                            const std::vector<double>& node_y,
+                            const std::vector<std::pair<std::uint32_t, std::uint32_t>>& segments,
+                            std::uint8_t material) {
+  if (material >= wall_materials_.size()) {
+    throw std::invalid_argument(fmt::format("wall '{}': wall material {} does not exist ({} defined)", name,
+                                            material, wall_materials_.size()));
+  }
+  for (std::size_t k = 0; k < node_x.size(); ++k) {
+    if (!std::isfinite(node_x[k]) || (k < node_y.size() && !std::isfinite(node_y[k]))) {
+      throw std::invalid_argument(fmt::format("wall '{}': node {} is not finite", name, k));
+    }
+  }
+  const std::size_t g = add_wall_group(walls_, name, node_x, node_y, segments, material);
+  needs_rebuild_ = true;
+  reset_energy_reference();
+  return g;
+}
+
+void Model::remove_wall(std::size_t group) {
+  // Wall contacts refer to node and segment indices, which shift; contacts with the removed group end.
+  std::vector<std::uint32_t> node_map(walls_.nodes.size()), segment_map(walls_.segment_count());
+  {
+    std::uint32_t next_node = 0, next_segment = 0;
+    std::vector<char> node_gone(walls_.nodes.size(), 0);
+    for (std::uint32_t v : walls_.groups.at(group).nodes) node_gone[v] = 1;
+    for (std::size_t v = 0; v < node_map.size(); ++v) node_map[v] = node_gone[v] ? 0xffffffffu : next_node++;
+    for (std::size_t s = 0; s < segment_map.size(); ++s) {
+      segment_map[s] = walls_.group[s] == group ? 0xffffffffu : next_segment++;
+    }
+  }
+  WallContactList kept;
+  for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
+    const std::uint32_t f = wall_contacts_.feature[c];
+    const std::uint32_t mapped = (f & 1u) ? node_map[f >> 1] : segment_map[f >> 1];
+    if (mapped == 0xffffffffu) continue;
+    kept.ball.push_back(wall_contacts_.ball[c]);
+    kept.feature.push_back((mapped << 1) | (f & 1u));
+    kept.shear_force.push_back(wall_contacts_.shear_force[c]);
+    kept.rolling_moment.push_back(wall_contacts_.rolling_moment[c]);
+    kept.normal_force.push_back(wall_contacts_.normal_force[c]);
+    kept.overlap.push_back(wall_contacts_.overlap[c]);
+    kept.point_x.push_back(wall_contacts_.point_x[c]);
+    kept.point_y.push_back(wall_contacts_.point_y[c]);
+    kept.normal_x.push_back(wall_contacts_.normal_x[c]);
+    kept.normal_y.push_back(wall_contacts_.normal_y[c]);
+  }
+  wall_contacts_ = std::move(kept);
+  remove_wall_group(walls_, group);
+  needs_rebuild_ = true;
+  reset_energy_reference();
+}
+
+std::size_t Model::index_of(std::uint32_t id) const {
+  if (needs_rebuild_ || index_of_id_.size() != next_id_) {
+    for (std::size_t i = 0; i < balls_.id.size(); ++i) {
+      if (balls_.id[i] == id) return i;
+    }
+    return npos;
+  }
+  return id < index_of_id_.size() ? index_of_id_[id] : npos;
+}
+
+void Model::rebuild() {
+  if (list_.skin <= 0.0) {
+    if (settings_.skin > 0.0) {
+      list_.skin = settings_.skin;
+    } else if (!balls_.radius.empty()) {
+      double sum = 0.0;
+      for (double r : balls_.radius) sum += r;
+      list_.skin = 0.2 * sum / static_cast<double>(balls_.size());
+    } else {
+      list_.skin = 1e-3;
+    }
+  }
+  HistoryByIds saved;
+  if (history_pending_) {
+    saved = std::move(pending_history_);
+    history_pending_ = false;
+  } else if (list_.first.size() == history_.shear_force.size()) {
+    saved = collect_history(balls_, list_, history_);
+  }
+  if (settings_.spatial_sort && balls_.size() > 1) {
+    double rmax = 0.0;
+    for (double r : balls_.radius) rmax = std::max(rmax, r);
+    const std::vector<std::uint32_t> order = cell_order(balls_, 2.0 * rmax + list_.skin, 4 * balls_.size() + 16);
+    std::vector<std::uint32_t> new_index(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
+    permute_balls(balls_, order);
+    // Wall contacts keep their order by ball.
+    for (auto& b : wall_contacts_.ball) b = new_index[b];
+    std::vector<std::size_t> idx(wall_contacts_.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::stable_sort(idx.begin(), idx.end(),
+                     [&](std::size_t a, std::size_t b) { return wall_contacts_.ball[a] < wall_contacts_.ball[b]; });
+    WallContactList sorted;
+    for (std::size_t c : idx) {
+      sorted.ball.push_back(wall_contacts_.ball[c]);
+      sorted.feature.push_back(wall_contacts_.feature[c]);
+      sorted.shear_force.push_back(wall_contacts_.shear_force[c]);
+      sorted.rolling_moment.push_back(wall_contacts_.rolling_moment[c]);
+      sorted.normal_force.push_back(wall_contacts_.normal_force[c]);
+      sorted.overlap.push_back(wall_contacts_.overlap[c]);
+      sorted.point_x.push_back(wall_contacts_.point_x[c]);
+      sorted.point_y.push_back(wall_contacts_.point_y[c]);
+      sorted.normal_x.push_back(wall_contacts_.normal_x[c]);
+      sorted.normal_y.push_back(wall_contacts_.normal_y[c]);
+    }
+    wall_contacts_ = std::move(sorted);
+  }
+  build_neighbour_list(balls_, walls_, list_);
+  restore_history(balls_, list_, saved, history_);
+  index_of_id_.assign(next_id_, static_cast<std::uint32_t>(0xffffffffu));
+  for (std::size_t i = 0; i < balls_.size(); ++i) index_of_id_[balls_.id[i]] = static_cast<std::uint32_t>(i);
+  critical_timestep_ = dem::critical_timestep(balls_, list_, pair_table_, walls_, wall_parameters_,
+                                              settings_.features.rotation);
+  needs_rebuild_ = false;
+}
+
+double Model::critical_timestep() {
+  if (needs_rebuild_) rebuild();
+  return critical_timestep_;
+}
+
+void Model::update_wall_velocities(double dt) {
+  WallNodes& nd = walls_.nodes;
+  for (WallGroup& g : walls_.groups) {
+    if (g.motion == WallMotion::kPrescribed) {
+      for (std::uint32_t v : g.nodes) {
+        nd.vx[v] = g.velocity_x - g.angular_velocity * (nd.y[v] - g.centre_y);
+        nd.vy[v] = g.velocity_y + g.angular_velocity * (nd.x[v] - g.centre_x);
+      }
+    } else if (g.motion == WallMotion::kServo) {
+      // PFC2D servo: G = alpha A / (kn N_c dt); kn N_c is the summed contact stiffness on the wall.
+      double stiffness = 0.0, length = 0.0;
+      for (std::uint32_t s : g.segments) {
+        stiffness += walls_.stiffness_sum[s];
+        length += std::hypot(nd.x[walls_.node_b[s]] - nd.x[walls_.node_a[s]],
+                             nd.y[walls_.node_b[s]] - nd.y[walls_.node_a[s]]);
+      }
+      const double area = length * settings_.thickness;
+      double speed;
+      if (stiffness > 0.0) {
+        const double gain = g.servo_relaxation * area / (stiffness * dt);
+        speed = gain * (g.servo_target_stress - g.measured_stress);
+      } else {
+        speed = g.servo_target_stress > 0.0 ? g.servo_max_speed : 0.0;  // no contact yet: approach
+      }
+      speed = std::clamp(speed, -g.servo_max_speed, g.servo_max_speed);
+      for (std::uint32_t v : g.nodes) {
+        nd.vx[v] = speed * g.servo_direction_x;
+        nd.vy[v] = speed * g.servo_direction_y;
+      }
+    }
+  }
+}
+
+void Model::measure_wall_groups() {
+  const WallNodes& nd = walls_.nodes;
+  for (WallGroup& g : walls_.groups) {
+    double fx = 0.0, fy = 0.0, length = 0.0;
+    for (std::uint32_t s : g.segments) {
+      fx += walls_.force_x[s];
+      fy += walls_.force_y[s];
+      length += std::hypot(nd.x[walls_.node_b[s]] - nd.x[walls_.node_a[s]],
+                           nd.y[walls_.node_b[s]] - nd.y[walls_.node_a[s]]);
+    }
+    g.force_x = fx;
+    g.force_y = fy;
+    // The balls push the wall outwards, against the direction into the sample.
+    g.normal_force = -(fx * g.servo_direction_x + fy * g.servo_direction_y);
+    g.measured_stress = length > 0.0 ? g.normal_force / (length * settings_.thickness) : 0.0;
+  }
+}
+
+double Model::cycle() { return cycle(0.0); }
+
+double Model::cycle(double requested_dt) {
+  if (needs_rebuild_) rebuild();
+  double dt = requested_dt > 0.0 ? requested_dt : settings_.timestep;
+  if (dt > 0.0) {
+    if (dt > critical_timestep_ && !settings_.force_timestep) throw TimestepRefusedError(dt, critical_timestep_);
+  } else {
+    dt = settings_.safety_factor * critical_timestep_;
+    if (!std::isfinite(dt) || dt <= 0.0) throw std::runtime_error("no critical time step: the model has no balls");
+  }
+  timestep_ = dt;
+  const ContactFeatures& features = settings_.features;
+
+  update_wall_velocities(dt);
+  ContactPassResult contact;
+  ball_contact_forces(balls_, list_, history_, pair_table_, dt, features, contact);
+  const std::uint32_t ball_contacts = contact.contact_count;
+  const double ball_worst = contact.worst_overlap_ratio;
+  const std::uint32_t worst_i = contact.worst_first, worst_j = contact.worst_second;
+  ContactPassResult wall;
+  wall_contact_forces(balls_, walls_, list_, wall_parameters_, wall_contacts_, wall_contacts_scratch_, dt, features,
+                      wall);
+  std::swap(wall_contacts_, wall_contacts_scratch_);
+  measure_wall_groups();
+
+  MotionResult motion;
+  integrate_motion(balls_, settings_.gravity_x, settings_.gravity_y, settings_.local_damping, dt, features.rotation,
+                   features.energy, list_, motion);
+
+  WallNodes& nd = walls_.nodes;
+  bool walls_moving = false;
+  for (std::size_t v = 0; v < nd.size(); ++v) {
+    if (nd.vx[v] != 0.0 || nd.vy[v] != 0.0) walls_moving = true;
+    nd.x[v] += nd.vx[v] * dt;
+    nd.y[v] += nd.vy[v] * dt;
+  }
+  for (WallGroup& g : walls_.groups) {
+    if (g.motion == WallMotion::kPrescribed) {
+      g.centre_x += g.velocity_x * dt;
+      g.centre_y += g.velocity_y * dt;
+    }
+  }
+  walls_moved_since_check_ = walls_moved_since_check_ || walls_moving;
+
+  ++cycle_;
+  time_ += dt;
+  if (features.energy) {
+    budget_.friction += contact.friction_dissipation + wall.friction_dissipation;
+    budget_.viscous += contact.viscous_dissipation + wall.viscous_dissipation;
+    budget_.local_damping += motion.local_damping_dissipation;
+    budget_.wall_work += wall.wall_work;
+    budget_.body_work += motion.body_work;
+  }
+  report_.timestep = dt;
+  report_.ball_contacts = ball_contacts;
+  report_.wall_contacts = wall.contact_count;
+  report_.max_overlap_ratio = std::max(ball_worst, wall.worst_overlap_ratio);
+
+  if (!motion.finite) {
+    for (std::size_t i = 0; i < balls_.size(); ++i) {
+      const double values[] = {balls_.x[i], balls_.y[i], balls_.vx[i], balls_.vy[i], balls_.omega[i]};
+      const char* names[] = {"x", "y", "vx", "vy", "omega"};
+      for (int q = 0; q < 5; ++q) {
+        if (!std::isfinite(values[q])) {
+          throw InstabilityError(cycle_, fmt::format("ball {}", balls_.id[i]), std::string(names[q]) + " is",
+                                 values[q], 0.0, "non-finite state");
+        }
+      }
+    }
+  }
+  if (ball_worst > settings_.max_overlap_ratio || wall.worst_overlap_ratio > settings_.max_overlap_ratio) {
+    if (ball_worst >= wall.worst_overlap_ratio) {
+      throw InstabilityError(cycle_, fmt::format("ball {}", balls_.id[worst_i]), "overlap ratio", ball_worst,
+                             settings_.max_overlap_ratio, fmt::format("contact with ball {}", balls_.id[worst_j]));
+    }
+    const std::uint32_t f = wall.worst_second;
+    const std::string feature = (f & 1u) ? fmt::format("wall node {}", f >> 1) : fmt::format("wall segment {}", f >> 1);
+    throw InstabilityError(cycle_, fmt::format("ball {}", balls_.id[wall.worst_first]), "overlap ratio",
+                           wall.worst_overlap_ratio, settings_.max_overlap_ratio, "contact with " + feature);
+  }
+  const double skin = list_.skin;
+  const double ball_move = std::sqrt(motion.max_displacement_squared);
+  const double node_move = std::sqrt(max_node_displacement_squared(walls_.nodes, list_));
+  if (2.0 * ball_move > skin || ball_move + node_move > skin) needs_rebuild_ = true;
+  if (settings_.stability_check_interval > 0 && cycle_ % settings_.stability_check_interval == 0) {
+    check_energy_growth();
+  }
+  return dt;
+}
+
+void Model::check_energy_growth() {
+  // Mechanical energy minus external work can only fall (dissipation); growth means the integration is unstable.
+  const bool external_work_known = settings_.features.energy;
+  const bool no_external_work = settings_.gravity_x == 0.0 && settings_.gravity_y == 0.0 && !walls_moved_since_check_;
+  walls_moved_since_check_ = false;
+  if (!external_work_known && !no_external_work) {
+    energy_reference_valid_ = false;
+    return;
+  }
+  const EnergyState e = energy_state();
+  double value = e.kinetic + e.strain;
+  if (external_work_known) {
+    value += budget_.friction + budget_.viscous + budget_.local_damping - budget_.wall_work - budget_.body_work;
+  }
+  if (!energy_reference_valid_) {
+    energy_reference_ = value;
+    energy_reference_valid_ = true;
+    return;
+  }
+  const double scale = std::max({std::fabs(energy_reference_), e.kinetic + e.strain,
+                                 std::fabs(budget_.wall_work) + std::fabs(budget_.body_work)});
+  const double limit = energy_reference_ + settings_.energy_growth_tolerance * scale + 1e-300;
+  if (value > limit) {
+    throw InstabilityError(cycle_, "assembly", "energy (kinetic + strain - external work) J", value, limit,
+                           "kinetic energy grows without external work");
+  }
+  if (!external_work_known) energy_reference_ = std::min(energy_reference_, value);
+}
+
+void Model::run(std::uint64_t cycles) {
+  for (std::uint64_t c = 0; c < cycles; ++c) cycle();
+}
+
+std::uint64_t Model::settle(double ratio, std::uint64_t max_cycles, std::uint64_t interval) {
+  std::uint64_t done = 0;
+  while (done < max_cycles) {
+    const std::uint64_t n = std::min(interval, max_cycles - done);
+    run(n);
+    done += n;
+    if (unbalanced_force_ratio() < ratio) break;
+  }
+  return done;
+}
+
+EnergyState Model::energy_state() const {
+  EnergyState e;
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    e.kinetic += 0.5 * balls_.mass[i] * (balls_.vx[i] * balls_.vx[i] + balls_.vy[i] * balls_.vy[i]);
+    if (settings_.features.rotation) e.kinetic += 0.5 / balls_.inv_inertia[i] * balls_.omega[i] * balls_.omega[i];
+  }
+  if (list_.first.size() == history_.shear_force.size()) {
+    for (std::size_t p = 0; p < list_.first.size(); ++p) {
+      const std::uint32_t i = list_.first[p], j = list_.second[p];
+      const double d = std::hypot(balls_.x[j] - balls_.x[i], balls_.y[j] - balls_.y[i]);
+      const double overlap = balls_.radius[i] + balls_.radius[j] - d;
+      if (overlap <= 0.0) continue;
+      const PairParameters& pp = pair_table_.at(balls_.material[i], balls_.material[j]);
+      e.strain += 0.5 * pp.kn * overlap * overlap;
+      if (pp.ks > 0.0) e.strain += history_.shear_force[p] * history_.shear_force[p] / (2.0 * pp.ks);
+      const double rbar = balls_.radius[i] * balls_.radius[j] / (balls_.radius[i] + balls_.radius[j]);
+      const double kr = pp.ks * rbar * rbar;
+      if (kr > 0.0) e.strain += history_.rolling_moment[p] * history_.rolling_moment[p] / (2.0 * kr);
+    }
+  }
+  for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
+    const std::uint32_t f = wall_contacts_.feature[c];
+    const std::uint32_t s = (f & 1u) ? walls_.node_segment_list[walls_.node_segment_start[f >> 1]] : (f >> 1);
+    const PairParameters& pp = wall_parameters_[walls_.material[s]];
+    const double overlap = wall_contacts_.overlap[c];
+    e.strain += 0.5 * pp.kn * overlap * overlap;
+    if (pp.ks > 0.0) e.strain += wall_contacts_.shear_force[c] * wall_contacts_.shear_force[c] / (2.0 * pp.ks);
+    const double r = balls_.radius[wall_contacts_.ball[c]];
+    const double kr = pp.ks * r * r;
+    if (kr > 0.0) e.strain += wall_contacts_.rolling_moment[c] * wall_contacts_.rolling_moment[c] / (2.0 * kr);
+  }
+  return e;
+}
+
+ContactReport Model::contacts() const {
+  ContactReport out;
+  if (list_.first.size() == history_.shear_force.size()) {
+    for (std::size_t p = 0; p < list_.first.size(); ++p) {
+      const std::uint32_t i = list_.first[p], j = list_.second[p];
+      const double dx = balls_.x[j] - balls_.x[i], dy = balls_.y[j] - balls_.y[i];
+      const double d = std::hypot(dx, dy);
+      const double overlap = balls_.radius[i] + balls_.radius[j] - d;
+      if (overlap <= 0.0) continue;
+      const PairParameters& pp = pair_table_.at(balls_.material[i], balls_.material[j]);
+      const double nx = dx / d, ny = dy / d;
+      double fn = pp.kn * overlap;
+      if (settings_.features.viscous) {
+        const double mstar = 1.0 / (balls_.inv_mass[i] + balls_.inv_mass[j]);
+        const double vn = (balls_.vx[j] - balls_.vx[i]) * nx + (balls_.vy[j] - balls_.vy[i]) * ny;
+        fn -= (2.0 * pp.beta_n * std::sqrt(pp.kn * mstar) + pp.gamma_n * mstar) * vn;
+      }
+      const double ci = balls_.radius[i] - 0.5 * overlap;
+      out.first.push_back(i);
+      out.second.push_back(j);
+      out.with_wall.push_back(0);
+      out.point_x.push_back(balls_.x[i] + ci * nx);
+      out.point_y.push_back(balls_.y[i] + ci * ny);
+      out.normal_x.push_back(nx);
+      out.normal_y.push_back(ny);
+      out.normal_force.push_back(fn);
+      out.shear_force.push_back(history_.shear_force[p]);
+      out.overlap.push_back(overlap);
+    }
+  }
+  for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
+    out.first.push_back(wall_contacts_.ball[c]);
+    out.second.push_back(wall_contacts_.feature[c]);
+    out.with_wall.push_back(1);
+    out.point_x.push_back(wall_contacts_.point_x[c]);
+    out.point_y.push_back(wall_contacts_.point_y[c]);
+    out.normal_x.push_back(wall_contacts_.normal_x[c]);
+    out.normal_y.push_back(wall_contacts_.normal_y[c]);
+    out.normal_force.push_back(wall_contacts_.normal_force[c]);
+    out.shear_force.push_back(wall_contacts_.shear_force[c]);
+    out.overlap.push_back(wall_contacts_.overlap[c]);
+  }
+  return out;
+}
+
+double Model::unbalanced_force_ratio() {
+  if (needs_rebuild_) rebuild();
+  if (balls_.size() == 0) return 0.0;
+  // Re-evaluate the forces at the current state with dt = 0: the shear increments vanish, so history, energy
+  // and the wall results of the last cycle stay as they are (wall arrays are restored).
+  const std::vector<double> fx = walls_.force_x, fy = walls_.force_y, mz = walls_.moment, ks = walls_.stiffness_sum;
+  const std::vector<double> kn = walls_.node_stiffness;
+  const std::vector<std::uint32_t> count = walls_.contact_count;
+  ContactFeatures features = settings_.features;
+  features.energy = false;
+  ContactPassResult contact;
+  std::fill(balls_.fx.begin(), balls_.fx.end(), 0.0);
+  std::fill(balls_.fy.begin(), balls_.fy.end(), 0.0);
+  std::fill(balls_.moment.begin(), balls_.moment.end(), 0.0);
+  ball_contact_forces(balls_, list_, history_, pair_table_, 0.0, features, contact);
+  WallContactList scratch;
+  wall_contact_forces(balls_, walls_, list_, wall_parameters_, wall_contacts_, scratch, 0.0, features, contact);
+  double net_sum = 0.0;
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    net_sum += std::hypot(balls_.fx[i] + balls_.mass[i] * settings_.gravity_x,
+                          balls_.fy[i] + balls_.mass[i] * settings_.gravity_y);
+    balls_.fx[i] = balls_.fy[i] = balls_.moment[i] = 0.0;
+  }
+  walls_.force_x = fx;
+  walls_.force_y = fy;
+  walls_.moment = mz;
+  walls_.stiffness_sum = ks;
+  walls_.node_stiffness = kn;
+  walls_.contact_count = count;
+  const ContactReport report = contacts();
+  double contact_sum = 0.0;
+  for (std::size_t c = 0; c < report.size(); ++c) contact_sum += std::hypot(report.normal_force[c], report.shear_force[c]);
+  if (report.size() == 0 || contact_sum == 0.0) return net_sum > 0.0 ? 1.0 : 0.0;
+  return (net_sum / static_cast<double>(balls_.size())) / (contact_sum / static_cast<double>(report.size()));
+}
+
+}  // namespace demfdm::dem
