@@ -10,7 +10,6 @@
 #include <mutex>
 #include <thread>
 
-#include "demfdm/protocol/byte_order.hpp"
 #include "demfdm/protocol/frame_header.hpp"
 
 namespace demfdm::protocol {
@@ -151,11 +150,8 @@ void MpiTransport::send_bytes(const std::byte* data, std::size_t size) {
 
 void MpiTransport::send_frame(std::span<const std::byte> frame) {
   if (closed_) throw ProtocolError(ErrorCode::kInternal, fmt::format("{}: send_frame after close", description_));
-  if (frame.size() < kHeaderBytes || load_le<std::uint32_t>(frame.data() + 12) != frame.size() - kHeaderBytes) {
-    throw ProtocolError(ErrorCode::kInternal,
-                        fmt::format("{}: send_frame given {} bytes that are not one frame (header + declared payload)",
-                                    description_, frame.size()));
-  }
+  // A zero-byte message is the close notice, so an empty "frame" cannot be sent.
+  if (frame.empty()) throw ProtocolError(ErrorCode::kInternal, fmt::format("{}: send_frame given no bytes", description_));
   send_bytes(frame.data(), frame.size());
 }
 

@@ -17,7 +17,6 @@
 #include <optional>
 #include <thread>
 
-#include "demfdm/protocol/byte_order.hpp"
 #include "handler_memory.hpp"
 #include "demfdm/protocol/protocol_error.hpp"
 
@@ -108,12 +107,6 @@ void StreamTransport::send_frame(std::span<const std::byte> frame) {
   Impl& s = *impl_;
   if (s.closed) throw ProtocolError(ErrorCode::kInternal, fmt::format("{}: send_frame after close", s.description));
   if (s.send_failure) throw *s.send_failure;
-  // A malformed frame is a bug of the sending side: refuse it here instead of confusing the peer.
-  if (frame.size() < kHeaderBytes || load_le<std::uint32_t>(frame.data() + 12) != frame.size() - kHeaderBytes) {
-    throw ProtocolError(ErrorCode::kInternal,
-                        fmt::format("{}: send_frame given {} bytes that are not one frame (header + declared payload)",
-                                    s.description, frame.size()));
-  }
   error_code result = kPending;
   std::size_t written = 0;
   s.io.restart();

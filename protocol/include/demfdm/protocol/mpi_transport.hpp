@@ -30,6 +30,8 @@ class MpiTransport final : public Transport {
   std::string describe() const override;
 
   int peer_rank() const noexcept { return peer_rank_; }
+  // The MPI tag of this transport's messages (tests inject raw messages with it).
+  int tag() const noexcept { return tag_; }
 
  private:
   void send_bytes(const std::byte* data, std::size_t size);

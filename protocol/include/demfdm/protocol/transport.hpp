@@ -29,7 +29,8 @@ class Transport {
   Transport(const Transport&) = delete;
   Transport& operator=(const Transport&) = delete;
 
-  // Sends one complete encoded frame. Throws ProtocolError kPeerClosed when the peer has gone, kTimeout
+  // Sends one complete encoded frame. The bytes go out as given, unchecked, so the conformance kit can
+  // send deliberately broken frames. Throws ProtocolError kPeerClosed when the peer has gone, kTimeout
   // when the frame could not be handed over within TransportOptions::send_timeout.
   virtual void send_frame(std::span<const std::byte> frame) = 0;
 

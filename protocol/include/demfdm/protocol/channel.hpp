@@ -1,0 +1,89 @@
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "demfdm/protocol/codec.hpp"
+#include "demfdm/protocol/protocol_error.hpp"
+#include "demfdm/protocol/transport.hpp"
+
+namespace demfdm::protocol {
+
+// The peer sent an ERROR frame. Not answered with another ERROR: the receiver just closes and exits 3.
+class PeerReportedError : public ProtocolError {
+ public:
+  PeerReportedError(ErrorCode peer_code, std::string peer_text, std::uint64_t cycle)
+      : ProtocolError(ErrorCode::kPeerFailure,
+                      "peer reported " + std::string(error_code_name(peer_code)) + ": " + peer_text, cycle),
+        peer_code_(peer_code) {}
+  ErrorCode peer_code() const noexcept { return peer_code_; }
+
+ private:
+  ErrorCode peer_code_;
+};
+
+// One side of a session over any transport: frame sequence numbers in both directions, the negotiated
+// version, the I/O timeout, the reception rules of SPEC.md section 3 (checksum, sequence, version,
+// optional unknown types skipped, unknown required types refused, ERROR frames raised as
+// PeerReportedError). Message semantics and state machines live with the callers (servers, mocks, kit).
+class Channel {
+ public:
+  Channel(std::unique_ptr<Transport> transport, std::chrono::milliseconds io_timeout);
+
+  // Encodes and sends one message with the next sequence number and the negotiated version.
+  template <typename Message>
+  void send(const Message& message) {
+    encode_frame(message, FrameMeta{version_, send_sequence_, 0}, send_buffer_);
+    ++send_sequence_;
+    transport_->send_frame(send_buffer_);
+  }
+
+  // Sends raw bytes as they are (the conformance kit's broken frames). Counts as one frame.
+  void send_raw(std::span<const std::byte> bytes);
+
+  // Receives the next frame to handle, verified per SPEC.md section 3 rules 1-6; skips optional frames of
+  // unknown type. The view stays valid until the next receive. Throws ProtocolError / PeerReportedError.
+  const FrameView& receive();
+
+  // receive() and require a given type (kUnexpectedMessage otherwise), then decode it into `out`.
+  template <typename Message>
+  void receive_as(Message& out) {
+    const FrameView& f = receive();
+    require_type(f, Message::kType);
+    decode_payload(f, out, version_);
+  }
+
+  // Best effort: sends an ERROR frame if the connection still takes it; never throws.
+  void try_send_error(ErrorCode code, std::uint64_t cycle, const std::string& text) noexcept;
+
+  void set_version(Version v) { version_ = v; }
+  Version version() const { return version_; }
+  // Sequence number the next received frame must carry / the next sent frame will carry.
+  std::uint32_t next_receive_sequence() const { return receive_sequence_; }
+  std::uint32_t next_send_sequence() const { return send_sequence_; }
+  std::chrono::milliseconds io_timeout() const { return io_timeout_; }
+  Transport& transport() { return *transport_; }
+  std::string describe() const { return transport_->describe(); }
+  void close();
+
+  static void require_type(const FrameView& f, MessageType type);
+
+ private:
+  std::unique_ptr<Transport> transport_;
+  std::chrono::milliseconds io_timeout_;
+  Version version_ = kProtocolVersion;
+  bool negotiated_ = false;
+  std::uint32_t send_sequence_ = 0;
+  std::uint32_t receive_sequence_ = 0;
+  std::vector<std::byte> send_buffer_;
+  std::vector<std::byte> receive_buffer_;
+  FrameView current_;
+  friend void mark_negotiated(Channel& channel, Version v);
+};
+
+// Called by the handshake once a version is agreed: from then on rule 5 of SPEC.md section 3 applies.
+void mark_negotiated(Channel& channel, Version v);
+
+}  // namespace demfdm::protocol

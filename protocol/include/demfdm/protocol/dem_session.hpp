@@ -1,0 +1,35 @@
+#pragma once
+#include <cstdint>
+
+#include "demfdm/protocol/channel.hpp"
+#include "demfdm/protocol/handshake.hpp"
+#include "demfdm/protocol/messages.hpp"
+
+namespace demfdm::protocol {
+
+// What the DEM side's session needs from whatever computes the particles: the real engine's adapter in
+// dem_server, or the mock. One virtual call per cycle; the per-cycle arrays are reused.
+class DemSessionHandler {
+ public:
+  virtual ~DemSessionHandler() = default;
+  // Capability bits this implementation supports (SPEC.md section 4).
+  virtual std::uint64_t supported_capabilities() const = 0;
+  // Builds the walls (and, for a real DEM, the particle assembly inside them). `accepted` are the
+  // capabilities agreed in the handshake.
+  virtual InterfaceAck define_interface(const InterfaceDefinition& definition, std::uint64_t accepted) = 0;
+  // One coupling cycle: move the walls by the node velocities (after resetting positions if given),
+  // cycle the particles, fill `out` (cycle number, sizes and summary included).
+  virtual void run_cycle(const CycleVelocities& in, CycleForces& out) = 0;
+  virtual CheckpointAck write_checkpoint(const CheckpointRequest& request) = 0;
+  virtual void write_snapshot(const SnapshotRequest& request) = 0;
+  // Orderly end (close files); called before SHUTDOWN_ACK is sent.
+  virtual void finish(ShutdownReason reason) = 0;
+};
+
+// Runs the DEM side of one session to its end (SPEC.md sections 1, 5, 6): handshake, interface, cycles,
+// checkpoints, snapshots, shutdown. Validates every request (cycle order, node counts, capabilities) and
+// throws ProtocolError on a violation; the caller reports it (report_protocol_failure sends the ERROR frame). Returns the number of
+// cycles run on an orderly SHUTDOWN.
+std::uint64_t serve_dem_session(Channel& channel, DemSessionHandler& handler, const DemHandshakePolicy& policy);
+
+}  // namespace demfdm::protocol

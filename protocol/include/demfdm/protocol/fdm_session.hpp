@@ -1,0 +1,53 @@
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "demfdm/protocol/channel.hpp"
+#include "demfdm/protocol/messages.hpp"
+
+namespace demfdm::protocol {
+
+// What the FDM side's session needs from whatever computes the continuum: the real engine's adapter in
+// fdm_server, or the mock. The FDM side drives: it decides the cycles, checkpoints and the end.
+class FdmSessionHandler {
+ public:
+  virtual ~FdmSessionHandler() = default;
+  virtual std::uint64_t offered_capabilities() const = 0;
+  virtual std::uint64_t scenario_hash() const { return 0; }
+  // The interface, sent once after the handshake.
+  virtual InterfaceDefinition interface_definition() = 0;
+  // The DEM side's answer to it (its critical time step, particle count).
+  virtual void on_interface_ack(const InterfaceAck& ack, std::uint64_t accepted) = 0;
+  // Advance the continuum by cycle `cycle` (using the loads received so far) and fill the velocities to
+  // send. Returns false when the run is complete (nothing is sent then, the session shuts down).
+  virtual bool prepare_cycle(std::uint64_t cycle, CycleVelocities& out) = 0;
+  // The DEM side's reply to cycle `forces.cycle` (validated for counts and order already).
+  virtual void apply_loads(const CycleForces& forces) = 0;
+  // Between cycles: a checkpoint or snapshot to request now, if any.
+  virtual std::optional<std::string> checkpoint_due(std::uint64_t cycle) { (void)cycle; return std::nullopt; }
+  virtual std::optional<std::string> snapshot_due(std::uint64_t cycle) { (void)cycle; return std::nullopt; }
+  virtual void on_checkpoint_ack(const CheckpointAck& ack) { (void)ack; }
+  // True when the user asked to stop (Ctrl-C): the session ends with SHUTDOWN(interrupted).
+  virtual bool interrupted() const { return false; }
+  // Called after SHUTDOWN_ACK (or before throwing on a failure): close files.
+  virtual void finish(ShutdownReason reason) = 0;
+};
+
+struct FdmSessionOptions {
+  std::string token;
+  std::string software;
+  Version min_version = kProtocolVersion;
+  Version max_version = kProtocolVersion;
+};
+
+struct FdmSessionResult {
+  std::uint64_t cycles = 0;
+  ShutdownReason reason = ShutdownReason::kComplete;
+};
+
+// Runs the FDM side of one session to its end. Throws ProtocolError on a violation by the peer, after
+// sending the matching ERROR frame.
+FdmSessionResult drive_fdm_session(Channel& channel, FdmSessionHandler& handler, const FdmSessionOptions& options);
+
+}  // namespace demfdm::protocol

@@ -1,0 +1,32 @@
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "demfdm/protocol/channel.hpp"
+#include "demfdm/protocol/messages.hpp"
+
+namespace demfdm::protocol {
+
+// The highest version inside both ranges (SPEC.md section 4), or none.
+std::optional<Version> choose_version(Version our_min, Version our_max, Version their_min, Version their_max);
+
+// What a DEM side accepts in a handshake.
+struct DemHandshakePolicy {
+  std::string token;
+  Version min_version = kProtocolVersion;
+  Version max_version = kProtocolVersion;
+  std::uint64_t supported_capabilities = 0;
+  std::string software;
+};
+
+// DEM side: receives HELLO, checks role, token and versions (throwing ProtocolError on failure, which the
+// caller reports with an ERROR frame), replies WELCOME, and marks the channel negotiated. Returns the HELLO and
+// fills `accepted` with the capabilities both sides use.
+Hello accept_handshake(Channel& channel, const DemHandshakePolicy& policy, std::uint64_t& accepted);
+
+// FDM side: sends HELLO, receives WELCOME (or the peer's ERROR as PeerReportedError), checks the reply
+// (role, chosen version within our range, capabilities a subset of the offer) and marks the channel negotiated.
+Welcome initiate_handshake(Channel& channel, const Hello& hello);
+
+}  // namespace demfdm::protocol

@@ -1,0 +1,73 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "demfdm/protocol/channel.hpp"
+
+namespace demfdm::protocol {
+
+// The command line every server and mock shares (SPEC.md section 8; fixed because other tools rely on it):
+//   --listen ADDR | --connect ADDR, --token-file PATH, --io-timeout SECONDS (default 30), --scene FILE,
+//   --out DIR (where a server writes its own output in a coupled run; default: current directory).
+struct ServerOptions {
+  std::string listen;
+  std::string connect;
+  std::string token_file;
+  double io_timeout_seconds = 30.0;
+  std::string scene;
+  std::string out_dir = ".";
+
+  std::chrono::milliseconds io_timeout() const {
+    return std::chrono::milliseconds(static_cast<long long>(io_timeout_seconds * 1000.0));
+  }
+};
+
+// A usage error found after parsing (exit code 2).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void add_server_options(CLI::App& app, ServerOptions& options);
+
+// Reads a session token: the file's first line, surrounding whitespace removed, at most 256 bytes.
+// Empty `path` gives the empty token. Throws UsageError naming the file.
+std::string read_token(const std::string& path);
+
+// Listens (accepting one peer within the I/O timeout) or connects (retrying until the timeout), per the
+// options. Throws UsageError when neither or both of --listen/--connect are given or the address is bad.
+std::unique_ptr<Channel> open_channel(const ServerOptions& options);
+
+// The one stderr line for a protocol fault: "error: <what>" (with " at cycle N" when the message does not
+// already name the cycle).
+std::string protocol_error_line(const ProtocolError& error);
+
+// What a server does on a protocol fault: send an ERROR frame unless the peer sent one (or the channel is
+// gone), print the `error:` line, and return exit code 3.
+int report_protocol_failure(Channel* channel, const ProtocolError& error) noexcept;
+
+}  // namespace demfdm::protocol
+
+#include <functional>
+
+namespace demfdm::protocol {
+
+// Parses the command line; returns the exit code to stop with (0 after --help, 2 on a usage error, with the
+// message on stderr), or nothing to go on.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
+
+// The guarded body of every server's and mock's coupled mode: opens the channel per `options`, runs
+// `session` on it, and maps every way out to the fixed exit codes, reporting each fault exactly once:
+//   0 the session ended in order;
+//   1 a numerical or runtime failure (any other std::exception: an ERROR frame `peer_failure` goes to the
+//     peer and an `error:` line to stderr);
+//   2 a usage error (UsageError, before or while connecting);
+//   3 a protocol or peer fault (ProtocolError: report_protocol_failure).
+int run_server_session(const ServerOptions& options, const std::function<void(Channel&)>& session);
+
+}  // namespace demfdm::protocol

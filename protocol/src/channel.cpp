@@ -1,0 +1,71 @@
+#include "demfdm/protocol/channel.hpp"
+
+#include <fmt/format.h>
+
+namespace demfdm::protocol {
+
+Channel::Channel(std::unique_ptr<Transport> transport, std::chrono::milliseconds io_timeout)
+    : transport_(std::move(transport)), io_timeout_(io_timeout) {}
+
+void Channel::send_raw(std::span<const std::byte> bytes) {
+  ++send_sequence_;
+  transport_->send_frame(bytes);
+}
+
+void Channel::require_type(const FrameView& f, MessageType type) {
+  if (f.header.message_type != static_cast<std::uint16_t>(type)) {
+    throw ProtocolError(ErrorCode::kUnexpectedMessage,
+                        fmt::format("unexpected {} at cycle {} (expected {})", message_type_name(f.header.message_type),
+                                    f.header.cycle, message_type_name(static_cast<std::uint16_t>(type))),
+                        f.header.cycle);
+  }
+}
+
+const FrameView& Channel::receive() {
+  for (;;) {
+    transport_->receive_frame(receive_buffer_, io_timeout_);
+    current_ = open_frame(receive_buffer_);
+    const FrameHeader& h = current_.header;
+    if (h.sequence != receive_sequence_) {
+      throw ProtocolError(ErrorCode::kSequenceGap,
+                          fmt::format("frame sequence {} at cycle {} (expected {})", h.sequence, h.cycle,
+                                      receive_sequence_),
+                          h.cycle);
+    }
+    ++receive_sequence_;
+    if (negotiated_ && (h.version_major != version_.major || h.version_minor > version_.minor)) {
+      throw ProtocolError(ErrorCode::kUnsupportedVersion,
+                          fmt::format("frame of version {}.{} at cycle {} in a session of version {}.{}",
+                                      h.version_major, h.version_minor, h.cycle, version_.major, version_.minor),
+                          h.cycle);
+    }
+    if (!is_known_message_type(h.message_type)) {
+      if (h.flags & kFlagOptional) continue;  // SPEC.md 3 rule 6: skip optional frames we do not know
+      throw ProtocolError(ErrorCode::kUnknownMessage,
+                          fmt::format("unknown message type 0x{:04x} at cycle {}", h.message_type, h.cycle), h.cycle);
+    }
+    if (h.message_type == static_cast<std::uint16_t>(MessageType::kError)) {
+      ErrorMessage e;
+      decode_payload(current_, e, version_);
+      throw PeerReportedError(e.code, e.text, e.cycle);
+    }
+    return current_;
+  }
+}
+
+void Channel::try_send_error(ErrorCode code, std::uint64_t cycle, const std::string& text) noexcept {
+  try {
+    send(ErrorMessage{cycle, code, text});
+  } catch (...) {
+    // The connection is already gone; the error line on stderr still reports the fault.
+  }
+}
+
+void Channel::close() { transport_->close(); }
+
+void mark_negotiated(Channel& channel, Version v) {
+  channel.version_ = v;
+  channel.negotiated_ = true;
+}
+
+}  // namespace demfdm::protocol

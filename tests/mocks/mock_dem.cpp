@@ -1,0 +1,64 @@
+// mock_dem: a small but honest DEM side for protocol tests. It runs the same session code as dem_server
+// (protocol::serve_dem_session) with spring-backed walls instead of particles (spring_wall_dem.hpp).
+#include <fmt/format.h>
+
+#include <csignal>
+
+#include "demfdm/common/version.hpp"
+#include "demfdm/protocol/dem_session.hpp"
+#include "demfdm/protocol/server_command_line.hpp"
+#include "spring_wall_dem.hpp"
+
+using namespace demfdm;
+using namespace demfdm::protocol;
+
+namespace {
+
+class MockDemHandler final : public DemSessionHandler {
+ public:
+  explicit MockDemHandler(double k) { walls_.k = k; }
+  std::uint64_t supported_capabilities() const override { return capability::kNodeStiffness | capability::kSnapshot; }
+  InterfaceAck define_interface(const InterfaceDefinition& d, std::uint64_t accepted) override {
+    walls_.define(d);
+    stiffness_ = (accepted & capability::kNodeStiffness) != 0;
+    InterfaceAck ack;
+    ack.particle_count = 0;
+    // Stable step of the stiffest node if it carried the FDM's unit mass: informative only for a mock.
+    ack.critical_time_step = 1.0;
+    return ack;
+  }
+  void run_cycle(const CycleVelocities& in, CycleForces& out) override { walls_.step(in, stiffness_, out); }
+  CheckpointAck write_checkpoint(const CheckpointRequest& r) override { return {r.cycle, false, "mock_dem keeps no checkpoints"}; }
+  void write_snapshot(const SnapshotRequest&) override {}
+  void finish(ShutdownReason) override {}
+
+ private:
+  mocks::SpringWalls walls_;
+  bool stiffness_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The FDM side drives the session and ends it, also on Ctrl-C; the DEM side waits for its SHUTDOWN.
+  std::signal(SIGINT, SIG_IGN);
+  CLI::App app{"mock_dem: protocol test peer playing the DEM side with spring-backed walls"};
+  ServerOptions options;
+  add_server_options(app, options);
+  double k = 1.0e7;
+  app.add_option("--wall-stiffness", k, "spring stiffness per metre of wall, N/m/m (default 1e7)")
+      ->check(CLI::PositiveNumber);
+  if (auto code = parse_command_line(app, argc, argv)) return *code;
+  DemHandshakePolicy policy;
+  try {
+    policy.token = read_token(options.token_file);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return run_server_session(options, [&](Channel& channel) {
+    policy.software = fmt::format("mock_dem ({})", code_version());
+    MockDemHandler handler(k);
+    serve_dem_session(channel, handler, policy);
+  });
+}
