@@ -526,6 +526,10 @@ void ScenarioTable::ignore(std::string_view key) const {
   document_->ignored.insert(found.full_path);
 }
 
+ScenarioError ScenarioTable::error(std::string_view key, std::string_view problem) const {
+  return ScenarioError(fmt::format("{}: key '{}' {}", document_->source_name, join_path(path_, key), problem));
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Unknown keys
 

@@ -121,6 +121,34 @@ const char* document_tail() {
 
 }  // namespace
 
+XdmfDataRef xdmf_data_ref(const H5File& file, std::string_view dataset_path) {
+  XdmfDataRef ref;
+  ref.dataset_path = std::string(dataset_path);
+  ref.dims = file.dataset_dims(dataset_path);
+  const std::string what = fmt::format("cannot inspect dataset '{}' in file '{}'", dataset_path, file.path());
+  const hid_t dataset = H5Dopen2(file.id(), ref.dataset_path.c_str(), H5P_DEFAULT);
+  if (dataset < 0) throw H5Error("HDF5 error: " + what);
+  const hid_t type = H5Dget_type(dataset);
+  const H5T_class_t type_class = type >= 0 ? H5Tget_class(type) : H5T_NO_CLASS;
+  const std::size_t size = type >= 0 ? H5Tget_size(type) : 0;
+  const H5T_sign_t sign = type >= 0 && type_class == H5T_INTEGER ? H5Tget_sign(type) : H5T_SGN_ERROR;
+  if (type >= 0) H5Tclose(type);
+  H5Dclose(dataset);
+  if (type_class == H5T_FLOAT && size == 8) {
+    ref.number_type = XdmfNumberType::kFloat64;
+  } else if (type_class == H5T_INTEGER && size == 8 && sign == H5T_SGN_2) {
+    ref.number_type = XdmfNumberType::kInt64;
+  } else if (type_class == H5T_INTEGER && size == 4 && sign == H5T_SGN_2) {
+    ref.number_type = XdmfNumberType::kInt32;
+  } else if (type_class == H5T_INTEGER && size == 1 && sign == H5T_SGN_NONE) {
+    ref.number_type = XdmfNumberType::kUInt8;
+  } else {
+    throw H5Error(fmt::format("HDF5 error: dataset '{}' in file '{}' has an element type XDMF output does not use",
+                              dataset_path, file.path()));
+  }
+  return ref;
+}
+
 std::string particle_series_xdmf(std::string_view h5_file, std::string_view series_name,
                                  const std::vector<XdmfParticleStep>& steps) {
   std::string xml = document_head(series_name);

@@ -278,6 +278,17 @@ TEST(ScenarioTable, CopiesShareTheReadRecord) {
   EXPECT_EQ(copy.text_hash(), scenario.text_hash());
 }
 
+TEST(ScenarioTable, CrossKeyErrorsUseTheStandardForm) {
+  const auto scenario = parse("[dem]\nradius_min = 0.02\nradius_max = 0.01\n");
+  const auto dem = scenario.table("dem");
+  const double lo = dem.real("radius_min", RealRange::positive());
+  const double hi = dem.real("radius_max", RealRange::positive());
+  ASSERT_LT(hi, lo);
+  const ScenarioError error = dem.error("radius_max", "= 0.01 must exceed 'dem.radius_min' = 0.02");
+  EXPECT_STREQ(error.what(),
+               "scenario error: scenarios/x.toml: key 'dem.radius_max' = 0.01 must exceed 'dem.radius_min' = 0.02");
+}
+
 TEST(ValueRange, DescribesEveryKind) {
   EXPECT_EQ(RealRange::closed(0, 1).describe(), "0 <= value <= 1");
   EXPECT_EQ(RealRange::open(0, 1).describe(), "0 < value < 1");

@@ -113,6 +113,29 @@ TEST(XdmfWriter, InconsistentShapesAreRejected) {
   EXPECT_THROW(quad_grid_series_xdmf("g.h5", "g", {grid}), std::invalid_argument);
 }
 
+TEST(XdmfWriter, DataRefFromTheFile) {
+  const std::string path = "xdmf_data_ref.h5";
+  {
+    H5File file = H5File::create(path);
+    file.write_dataset("/xy", std::vector<double>(6, 0.0), {3, 2});
+    file.write_dataset("/quads", std::vector<std::int32_t>(8, 0), {2, 4});
+    file.write_dataset("/ids", std::vector<std::int64_t>(3, 0));
+    file.write_dataset("/flags", std::vector<std::uint8_t>(3, 0));
+    file.write_string_dataset("/text", "x");
+  }
+  const H5File file = H5File::open_read_only(path);
+  const XdmfDataRef xy = xdmf_data_ref(file, "/xy");
+  EXPECT_EQ(xy.dataset_path, "/xy");
+  EXPECT_EQ(xy.dims, (H5Dims{3, 2}));
+  EXPECT_EQ(xy.number_type, XdmfNumberType::kFloat64);
+  EXPECT_EQ(xdmf_data_ref(file, "/quads").number_type, XdmfNumberType::kInt32);
+  EXPECT_EQ(xdmf_data_ref(file, "/ids").number_type, XdmfNumberType::kInt64);
+  EXPECT_EQ(xdmf_data_ref(file, "/flags").number_type, XdmfNumberType::kUInt8);
+  EXPECT_THROW(xdmf_data_ref(file, "/text"), H5Error);
+  EXPECT_THROW(xdmf_data_ref(file, "/missing"), H5Error);
+  std::remove(path.c_str());
+}
+
 TEST(XdmfWriter, AtomicWriteReplacesTheFileWhole) {
   const std::string path = "xdmf_atomic.xmf";
   write_text_file_atomically(path, "first version, longer than the second\n");

@@ -71,9 +71,14 @@ class ScenarioTable {
   // Accepts the key and everything below it without reading it (e.g. a section for another tool).
   void ignore(std::string_view key) const;
 
-  // Throws ScenarioError "unknown key ..." for the first key (in file order) that was never read.
-  // On a sub-table, checks that sub-table only.
+  // Throws ScenarioError "unknown key ..." for the first key (in file order) that was never read, listing
+  // any further ones after "; also unknown:". On a sub-table, checks that sub-table only.
   void finish() const;
+
+  // For checks across keys that the getters cannot express: an error in the standard form
+  // "<source>: key '<full dotted key>' <problem>", e.g.
+  //   throw dem.error("radius_max", fmt::format("= {} must exceed 'dem.radius_min' = {}", hi, lo));
+  ScenarioError error(std::string_view key, std::string_view problem) const;
 
   // The full dotted path of this table ("" for the root, "dem.damping", "fdm.layers[2]").
   const std::string& path() const { return path_; }

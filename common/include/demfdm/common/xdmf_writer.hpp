@@ -22,6 +22,10 @@ struct XdmfDataRef {
   XdmfNumberType number_type = XdmfNumberType::kFloat64;
 };
 
+// The reference to a dataset already written, with dims and number type read back from the file
+// (Float64, Int64, Int32 or UInt8 storage; anything else throws H5Error).
+XdmfDataRef xdmf_data_ref(const H5File& file, std::string_view dataset_path);
+
 enum class XdmfCenter { kNode, kCell };
 // kScalar: dims {N} or {N, 1}; kVector: {N, 3} (ParaView draws arrows from 3 components: store 2D vectors
 // with a zero z column) or {N, 2}; kTensor6: {N, 6} in XDMF order xx, yy, zz, xy, yz, xz; kMatrix: {N, k}.
