@@ -1,0 +1,29 @@
+# Transport layer: address parsing and the transport contract over TCP, Unix domain sockets and MPI.
+include(GoogleTest)
+
+set(demfdm_transport_scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+file(MAKE_DIRECTORY ${demfdm_transport_scratch})
+
+add_executable(transport_tests address_test.cpp stream_contract_test.cpp stream_kind_test.cpp)
+target_link_libraries(transport_tests PRIVATE demfdm_protocol GTest::gtest_main GTest::gmock)
+gtest_discover_tests(transport_tests TEST_PREFIX "transport." WORKING_DIRECTORY ${demfdm_transport_scratch}
+                     PROPERTIES TIMEOUT 60)
+
+# Own executable: it replaces the global operator new to count allocations.
+add_executable(transport_allocation_tests steady_state_allocation_test.cpp)
+target_link_libraries(transport_allocation_tests PRIVATE demfdm_protocol GTest::gtest_main)
+gtest_discover_tests(transport_allocation_tests TEST_PREFIX "transport." WORKING_DIRECTORY ${demfdm_transport_scratch}
+                     PROPERTIES TIMEOUT 60)
+
+# The MPI contract runs as one two-rank MPMD job, the way the solvers are started. Open MPI 4.1 refuses
+# to start as root (CI runs as root) unless told twice, and must not count slots or probe network
+# interfaces in a container: the environment below is the test's, not the user's.
+add_executable(transport_mpi_tests mpi_contract_test.cpp)
+target_link_libraries(transport_mpi_tests PRIVATE demfdm_protocol GTest::gtest_main)
+add_test(NAME transport.mpi_contract
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:transport_mpi_tests>
+                 : ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:transport_mpi_tests>
+         WORKING_DIRECTORY ${demfdm_transport_scratch})
+set_tests_properties(transport.mpi_contract PROPERTIES
+  TIMEOUT 120
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl=self,vader;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_plm=isolated")
