@@ -262,6 +262,7 @@ double node_pass(FdmModel& m, double dt) {
   const double gx = m.settings.gravity_x;
   const double gy = m.settings.gravity_y;
   double speed = 0.0;
+  bool finite = true;
   for (std::size_t i = 0; i < count; ++i) {
     double fx = n.fx[i] + n.load_fx[i] + n.gravity_mass[i] * gx;
     double fy = n.fy[i] + n.load_fy[i] + n.gravity_mass[i] * gy;
@@ -287,10 +288,13 @@ double node_pass(FdmModel& m, double dt) {
       n.x[i] += vx * dt;
       n.y[i] += vy * dt;
     }
-    const double a = std::max(std::abs(vx), std::abs(vy));
-    if (!(a <= speed)) speed = a;  // also propagates NaN
+    const double ax = std::abs(vx);
+    const double ay = std::abs(vy);
+    speed = ax > speed ? ax : speed;
+    speed = ay > speed ? ay : speed;
+    finite &= (ax + ay < INFINITY);  // false for NaN and infinity
   }
-  return speed;
+  return finite ? speed : NAN;
 }
 
 [[noreturn]] void throw_motion(const FdmModel& m, double dt) {
