@@ -22,8 +22,12 @@ using H5Dims = std::vector<std::uint64_t>;
 //
 // Durability: data reaches the disk on flush() and on close. A run killed with SIGKILL keeps what was
 // written up to the last flush only, so long runs should flush after each snapshot (HistoryWriter flushes by
-// itself every N rows). Files use the default (HDF5 1.8-compatible) format, which has no "file open" flag, so
-// a file left by a killed run opens normally.
+// itself every N rows). A kill during a flush itself can still leave a damaged file. Files use the default
+// (HDF5 1.8-compatible) format, which has no "file open" flag, so a file left by a killed run opens normally.
+// HDF5 1.10 locks files it has open for writing: to peek at a running job's output (state at its last
+// flush), read it with HDF5_USE_FILE_LOCKING=FALSE in the reader's environment.
+//
+// Not thread-safe (the Debian HDF5 build is not): use one H5File from one thread.
 class H5File {
  public:
   // Creates (truncating an existing file) for writing.
