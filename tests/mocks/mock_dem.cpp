@@ -16,7 +16,7 @@ namespace {
 
 class MockDemHandler final : public DemSessionHandler {
  public:
-  explicit MockDemHandler(double k) { walls_.k = k; }
+  MockDemHandler(double k, bool reverse) : reverse_(reverse) { walls_.k = k; }
   std::uint64_t supported_capabilities() const override { return capability::kNodeStiffness | capability::kSnapshot; }
   InterfaceAck define_interface(const InterfaceDefinition& d, std::uint64_t accepted) override {
     walls_.define(d);
@@ -27,7 +27,16 @@ class MockDemHandler final : public DemSessionHandler {
     ack.critical_time_step = 1.0;
     return ack;
   }
-  void run_cycle(const CycleVelocities& in, CycleForces& out) override { walls_.step(in, stiffness_, out); }
+  void run_cycle(const CycleVelocities& in, CycleForces& out) override {
+    walls_.step(in, stiffness_, out);
+    if (reverse_) {
+      for (auto* v : {&out.fx, &out.fy, &out.moment}) {
+        for (double& x : *v) x = -x;
+      }
+      out.summary.plate_reaction_x = -out.summary.plate_reaction_x;
+      out.summary.plate_reaction_y = -out.summary.plate_reaction_y;
+    }
+  }
   CheckpointAck write_checkpoint(const CheckpointRequest& r) override { return {r.cycle, false, "mock_dem keeps no checkpoints"}; }
   void write_snapshot(const SnapshotRequest&) override {}
   void finish(ShutdownReason) override {}
@@ -35,6 +44,7 @@ class MockDemHandler final : public DemSessionHandler {
  private:
   mocks::SpringWalls walls_;
   bool stiffness_ = false;
+  bool reverse_ = false;
 };
 
 }  // namespace
@@ -48,6 +58,10 @@ int main(int argc, char** argv) {
   double k = 1.0e7;
   app.add_option("--wall-stiffness", k, "spring stiffness per metre of wall, N/m/m (default 1e7)")
       ->check(CLI::PositiveNumber);
+  // Deliberate faults, so tests can show the conformance kit catches them.
+  std::string fault;
+  app.add_option("--fault", fault, "misbehave on purpose: reverse-forces (loads with the wrong sign)")
+      ->check(CLI::IsMember({"reverse-forces"}));
   if (auto code = parse_command_line(app, argc, argv)) return *code;
   DemHandshakePolicy policy;
   try {
@@ -58,7 +72,7 @@ int main(int argc, char** argv) {
   }
   return run_server_session(options, [&](Channel& channel) {
     policy.software = fmt::format("mock_dem ({})", code_version());
-    MockDemHandler handler(k);
+    MockDemHandler handler(k, fault == "reverse-forces");
     serve_dem_session(channel, handler, policy);
   });
 }

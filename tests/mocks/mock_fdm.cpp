@@ -1,7 +1,9 @@
 // mock_fdm: a small but honest FDM side for protocol tests. It runs the same session code as fdm_server
 // (protocol::drive_fdm_session) and, instead of a continuum, drives the half bore of a column with a
 // prescribed velocity history: the column side moves inward and the loading plate down at constant
-// speeds. It checks that the loads it gets back are consistent: the reaction of the walls that push into
+// speeds, yielding to the loads it receives through a compliance c (node velocity = prescribed + c F_node,
+// F_node the segment loads split to the nodes preserving force and moment), so the loads act on it as on a
+// soft continuum. It checks that the loads it gets back are consistent: the reaction of the walls that push into
 // the particles must grow (the side's outward force and the plate's upward force), and the node
 // stiffness, when sent, must be non-negative. Exit 1 when they are not.
 #include <fmt/format.h>
@@ -28,6 +30,7 @@ struct MockFdmSettings {
   std::uint64_t cycles = 300;
   double time_step = 1.0e-5;    // s, reduced to the DEM side's critical step if that is smaller
   std::uint64_t position_interval = 100;
+  double compliance = 1.0e-4;   // m/s per N
 };
 
 class MockFdmHandler final : public FdmSessionHandler {
@@ -50,6 +53,10 @@ class MockFdmHandler final : public FdmSessionHandler {
     out.vy.assign(n, 0.0);
     for (auto i : bore_.side_nodes) out.vx[i] = -s_.side_speed;
     for (auto i : bore_.plate_nodes) out.vy[i] = -s_.plate_speed;
+    for (std::size_t i = 0; i < n && !node_fx_.empty(); ++i) {
+      out.vx[i] += s_.compliance * node_fx_[i];
+      out.vy[i] += s_.compliance * node_fy_[i];
+    }
     out.has_positions = (cycle == 1) || (cycle % s_.position_interval == 0);
     if (out.has_positions) {
       out.x = x_;
@@ -62,6 +69,21 @@ class MockFdmHandler final : public FdmSessionHandler {
     return true;
   }
   void apply_loads(const CycleForces& f) override {
+    // Split each segment's load to its nodes: F_a = F/2 - (M/L) n, F_b = F/2 + (M/L) n with n = z x t, which
+    // keeps the resultant F and the moment M about the midpoint.
+    const auto& d = bore_.definition;
+    node_fx_.assign(x_.size(), 0.0);
+    node_fy_.assign(x_.size(), 0.0);
+    for (std::size_t j = 0; j < d.segment_count(); ++j) {
+      const auto a = d.segment_a[j], b = d.segment_b[j];
+      const double lx = x_[b] - x_[a], ly = y_[b] - y_[a];
+      const double L2 = lx * lx + ly * ly;
+      const double qx = -ly * f.moment[j] / L2, qy = lx * f.moment[j] / L2;  // (M/L) n
+      node_fx_[a] += 0.5 * f.fx[j] - qx;
+      node_fy_[a] += 0.5 * f.fy[j] - qy;
+      node_fx_[b] += 0.5 * f.fx[j] + qx;
+      node_fy_[b] += 0.5 * f.fy[j] + qy;
+    }
     double side = 0.0;
     for (auto j : bore_.side_segments) side += f.fx[j];
     const double plate = f.fy[bore_.plate_segment];
@@ -97,6 +119,7 @@ class MockFdmHandler final : public FdmSessionHandler {
   MockFdmSettings s_;
   mocks::BoreInterface bore_;
   std::vector<double> x_, y_;
+  std::vector<double> node_fx_, node_fy_;
   double dt_ = 0.0;
   double side_first_ = 0.0, side_last_ = 0.0, plate_first_ = 0.0, plate_last_ = 0.0;
   std::string inconsistent_;
@@ -111,6 +134,8 @@ int main(int argc, char** argv) {
   MockFdmSettings s;
   app.add_option("--cycles", s.cycles, "cycles to run (default 300)")->check(CLI::Range(1, 100000000));
   app.add_option("--time-step", s.time_step, "time step, s (default 1e-5)")->check(CLI::PositiveNumber);
+  app.add_option("--compliance", s.compliance, "node velocity per unit load, m/s/N (default 1e-4)")
+      ->check(CLI::NonNegativeNumber);
   if (auto code = parse_command_line(app, argc, argv)) return *code;
   FdmSessionOptions session;
   try {
