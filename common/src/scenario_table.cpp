@@ -466,6 +466,54 @@ std::vector<double> ScenarioTable::real_array(std::string_view key, const std::v
   return real_array_value(*document_, found.full_path, *found.node, size, allowed);
 }
 
+namespace {
+
+std::vector<std::string> string_array_value(const ScenarioTable::Document& document, const std::string& full_path,
+                                            const toml::node& node, const ArraySize& size,
+                                            const std::vector<std::string>& allowed) {
+  const auto* array = node.as_array();
+  if (array == nullptr) throw_type(document, full_path, node, "array of strings");
+  if (!size.contains(array->size())) {
+    throw ScenarioError(fmt::format("{}: key '{}' has {} element{}; allowed {}", document.source_name, full_path,
+                                    array->size(), array->size() == 1 ? "" : "s", size.describe()));
+  }
+  std::vector<std::string> values;
+  values.reserve(array->size());
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    values.push_back(string_value(document, fmt::format("{}[{}]", full_path, i), *array->get(i), allowed));
+  }
+  return values;
+}
+
+}  // namespace
+
+std::vector<std::string> ScenarioTable::string_array(std::string_view key, const ArraySize& size,
+                                                     const std::vector<std::string>& allowed) const {
+  const Lookup found = resolve(*document_, document_->tables[table_id_], path_, key, true);
+  if (found.node == nullptr) throw_missing(*document_, found.full_path);
+  document_->read.insert(found.full_path);
+  return string_array_value(*document_, found.full_path, *found.node, size, allowed);
+}
+
+std::vector<std::string> ScenarioTable::string_array(std::string_view key,
+                                                     const std::vector<std::string>& default_value,
+                                                     const ArraySize& size,
+                                                     const std::vector<std::string>& allowed) const {
+  const bool default_allowed =
+      size.contains(default_value.size()) &&
+      std::all_of(default_value.begin(), default_value.end(), [&](const std::string& v) {
+        return allowed.empty() || std::find(allowed.begin(), allowed.end(), v) != allowed.end();
+      });
+  if (!default_allowed) {
+    throw std::invalid_argument(fmt::format("default for scenario key '{}' is not allowed ({}; {})", key,
+                                            size.describe(), allowed_strings_text(allowed)));
+  }
+  const Lookup found = resolve(*document_, document_->tables[table_id_], path_, key, true);
+  if (found.node == nullptr) return default_value;
+  document_->read.insert(found.full_path);
+  return string_array_value(*document_, found.full_path, *found.node, size, allowed);
+}
+
 ScenarioTable ScenarioTable::table(std::string_view key) const {
   auto sub = optional_table(key);
   if (!sub) throw_missing(*document_, join_path(path_, key));

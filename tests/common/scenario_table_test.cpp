@@ -205,6 +205,18 @@ TEST(ScenarioTable, RealArrays) {
             "scenario error: scenarios/x.toml: key 'g' has type array; expected table");
 }
 
+TEST(ScenarioTable, StringArrays) {
+  const auto scenario = parse("fields = [\"radius\", \"velocity\"]\nbad = [\"radius\", \"colour\"]\n");
+  const std::vector<std::string> allowed = {"radius", "velocity", "force"};
+  EXPECT_EQ(scenario.string_array("fields", ArraySize::at_least(1), allowed),
+            (std::vector<std::string>{"radius", "velocity"}));
+  EXPECT_EQ(scenario.string_array("missing", {"force"}, ArraySize::any(), allowed), std::vector<std::string>{"force"});
+  EXPECT_EQ(scenario_error_of([&] { scenario.string_array("bad", ArraySize::any(), allowed); }),
+            "scenario error: scenarios/x.toml: key 'bad[1]' = \"colour\" is not allowed; allowed one of \"radius\", "
+            "\"velocity\", \"force\"");
+  EXPECT_THROW(scenario.string_array("other", {"mass"}, ArraySize::any(), allowed), std::invalid_argument);
+}
+
 TEST(ScenarioTable, ParseErrorCarriesLineAndColumn) {
   const std::string message = scenario_error_of([] { parse("a = 1\nb = 2\nc = = 3\n"); });
   EXPECT_EQ(message.rfind("scenario error: scenarios/x.toml:3:", 0), 0u) << message;

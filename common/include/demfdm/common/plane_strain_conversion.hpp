@@ -43,7 +43,9 @@ AxisymmetricUnitCell equal_area_ratio_axisymmetric_cell(const PlaneStrainUnitCel
 // consolidation by radial flow to a column of radius r_w = r_c, without smear, after Hird et al. (1992):
 //     k_pl / k_ax = 2 B^2 / (3 R^2 [ln(R / r_w) - 3/4])
 // which for B = R is Indraratna & Redana's (2000) k_hp / k_h = 0.67 / (ln n - 0.75), n = R / r_w.
-// The drain-theory approximation ln n - 3/4 needs n > e^(3/4) (about 2.12); smaller n is rejected.
+// The drain-theory approximation ln n - 3/4 needs n > e^(3/4) (about 2.12); smaller n is rejected. (The
+// exact Barron form F(n) = n^2 / (n^2 - 1) ln n - (3 n^2 - 1) / (4 n^2), quoted by Tan et al. 2008, is about
+// 3 % larger at n = 7.5; Hird et al. and Indraratna & Redana use the approximation, and so does this function.)
 double hird_plane_strain_permeability_ratio(const AxisymmetricUnitCell& cell, double cell_half_width);
 
 }  // namespace demfdm

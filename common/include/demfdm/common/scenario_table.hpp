@@ -57,6 +57,12 @@ class ScenarioTable {
   std::vector<double> real_array(std::string_view key, const std::vector<double>& default_value, const ArraySize& size,
                                  const RealRange& allowed) const;
 
+  // Arrays of strings, each in `allowed` (empty: any string), count within `size`.
+  std::vector<std::string> string_array(std::string_view key, const ArraySize& size,
+                                        const std::vector<std::string>& allowed) const;
+  std::vector<std::string> string_array(std::string_view key, const std::vector<std::string>& default_value,
+                                        const ArraySize& size, const std::vector<std::string>& allowed) const;
+
   // Sub-table; the required form throws when absent, optional_table returns nullopt.
   ScenarioTable table(std::string_view key) const;
   std::optional<ScenarioTable> optional_table(std::string_view key) const;
