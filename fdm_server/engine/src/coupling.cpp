@@ -1,0 +1,65 @@
+#include "demfdm/fdm/coupling.hpp"
+
+#include <stdexcept>
+
+#include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/measurement.hpp"
+#include "demfdm/fdm/solver.hpp"
+
+namespace demfdm::fdm {
+
+void interface_kinematics(const FdmModel& model, const std::vector<std::int32_t>& nodes, InterfaceKinematics& out) {
+  const std::size_t n = nodes.size();
+  out.x.resize(n);
+  out.y.resize(n);
+  out.vx.resize(n);
+  out.vy.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t i = nodes[k];
+    if (i < 0 || i >= model.grid.node_count()) throw std::invalid_argument("interface_kinematics: node id out of range");
+    out.x[k] = model.nodes.x[i];
+    out.y[k] = model.nodes.y[i];
+    out.vx[k] = model.nodes.vx[i];
+    out.vy[k] = model.nodes.vy[i];
+  }
+}
+
+void add_interface_forces(FdmModel& model, const std::vector<std::int32_t>& nodes, const std::vector<double>& fx,
+                          const std::vector<double>& fy) {
+  if (fx.size() != nodes.size() || fy.size() != nodes.size()) {
+    throw std::invalid_argument("add_interface_forces: force arrays must match the node list");
+  }
+  for (std::size_t k = 0; k < nodes.size(); ++k) add_coupling_force(model, nodes[k], fx[k], fy[k]);
+}
+
+void set_interface_stiffness(FdmModel& model, const std::vector<std::int32_t>& nodes,
+                             const std::vector<double>& stiffness) {
+  if (stiffness.size() != nodes.size()) {
+    throw std::invalid_argument("set_interface_stiffness: stiffness array must match the node list");
+  }
+  for (std::size_t k = 0; k < nodes.size(); ++k) set_extra_stiffness(model, nodes[k], stiffness[k]);
+}
+
+void step_coupled(FdmModel& model, double dt) {
+  SolverSettings& s = model.settings;
+  if (s.time_step_mode != TimeStepMode::imposed || s.imposed_time_step != dt ||
+      s.strain_mode != StrainMode::large) {
+    s.time_step_mode = TimeStepMode::imposed;
+    s.imposed_time_step = dt;
+    s.strain_mode = StrainMode::large;
+    model.masses_stale = true;
+  }
+  step(model);
+}
+
+void set_footing_velocity(FdmModel& model, const std::vector<std::int32_t>& top_nodes, double vy) {
+  prescribe_velocity(model, top_nodes, fixity::y, 0.0, vy);
+}
+
+double footing_reaction(const FdmModel& model, const std::vector<std::int32_t>& top_nodes) {
+  double fx = 0.0, fy = 0.0;
+  support_force(model, top_nodes, fx, fy);
+  return -fy;
+}
+
+}  // namespace demfdm::fdm

@@ -1,0 +1,69 @@
+#include "demfdm/fdm/unit_cell.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/grid_generation.hpp"
+
+namespace demfdm::fdm {
+
+UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& g) {
+  const double b = g.column_half_width, B = g.cell_half_width, H = g.height, L = g.column_length;
+  if (!(b > 0.0) || !(B > b) || !(H > 0.0) || !(L > 0.0) || !std::isfinite(B) || !std::isfinite(H) ||
+      !std::isfinite(L)) {
+    throw std::invalid_argument("unit cell: needs 0 < column half width < cell half width, height > 0, column length > 0");
+  }
+  for (std::int32_t n : {g.zones_across, g.zones_along_column, g.zones_below_tip, g.zones_under_column}) {
+    if (n < 1 || n > 10000) throw std::invalid_argument("unit cell: zone counts must be within 1..10000");
+  }
+  const bool floating = L < H;
+  const double tip = floating ? H - L : 0.0;
+  const std::int32_t nu = floating ? g.zones_under_column : 0;
+  std::vector<double> x_lines = graded_lines(b, B, g.zones_across, g.across_ratio);
+  if (floating) x_lines = join_lines(graded_lines(0.0, b, nu, 1.0), x_lines);
+  // Along the column from the top down: graded_lines runs upward, so reverse the ratio.
+  std::vector<double> y_lines = graded_lines(tip, H, g.zones_along_column, 1.0 / g.along_ratio);
+  const std::int32_t nb = floating ? g.zones_below_tip : 0;
+  if (floating) y_lines = join_lines(graded_lines(0.0, tip, nb, 1.0), y_lines);
+  UnitCellMesh mesh;
+  mesh.grid = make_structured_grid(x_lines, y_lines, [&](std::int32_t i, std::int32_t j) { return i >= nu || j < nb; });
+  const Grid& grid = mesh.grid;
+  const double tol = 1e-9 * B;
+  // Column side, top down.
+  for (std::size_t j = y_lines.size(); j-- > static_cast<std::size_t>(nb);) {
+    for (std::int32_t id : nodes_where(grid, [&](double x, double y) {
+           return std::abs(x - b) <= tol && std::abs(y - y_lines[j]) <= tol;
+         })) {
+      mesh.interface_nodes.push_back(id);
+    }
+  }
+  const std::size_t side_count = mesh.interface_nodes.size();
+  if (floating) {
+    for (std::size_t i = static_cast<std::size_t>(nu); i-- > 0;) {
+      for (std::int32_t id : nodes_where(grid, [&](double x, double y) {
+             return std::abs(x - x_lines[i]) <= tol && std::abs(y - tip) <= tol;
+           })) {
+        mesh.interface_nodes.push_back(id);
+      }
+    }
+  }
+  for (std::size_t k = 0; k + 1 < mesh.interface_nodes.size(); ++k) {
+    mesh.segments.push_back({mesh.interface_nodes[k], mesh.interface_nodes[k + 1],
+                             k + 1 < side_count ? SegmentKind::column_side : SegmentKind::column_base});
+  }
+  mesh.top_nodes = nodes_at_y(grid, H, tol);
+  mesh.base_nodes = nodes_at_y(grid, 0.0, tol);
+  mesh.outer_nodes = nodes_at_x(grid, B, tol);
+  if (floating) mesh.axis_nodes = nodes_at_x(grid, 0.0, tol);
+  return mesh;
+}
+
+void apply_unit_cell_boundaries(FdmModel& model, const UnitCellMesh& mesh, double footing_velocity) {
+  fix_nodes(model, mesh.base_nodes, fixity::y);
+  fix_nodes(model, mesh.outer_nodes, fixity::x);
+  if (!mesh.axis_nodes.empty()) fix_nodes(model, mesh.axis_nodes, fixity::x);
+  prescribe_velocity(model, mesh.top_nodes, fixity::y, 0.0, footing_velocity);
+}
+
+}  // namespace demfdm::fdm

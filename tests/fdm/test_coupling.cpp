@@ -1,0 +1,124 @@
+// Coupling API: segment load splitting, unit cell mesh with its interface, and a coupled-style run (imposed
+// dt, forces added every cycle) against the closed-form one-dimensional lateral compression of the clay.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "demfdm/fdm/coupling.hpp"
+#include "demfdm/fdm/measurement.hpp"
+#include "demfdm/fdm/segment_load.hpp"
+#include "demfdm/fdm/solver.hpp"
+#include "demfdm/fdm/unit_cell.hpp"
+#include "test_support.hpp"
+
+namespace demfdm::fdm {
+namespace {
+
+TEST(segment_load, preserves_force_and_moment_about_midpoint) {
+  test::Lcg rng(3);
+  for (int k = 0; k < 100; ++k) {
+    const double xa = rng.next(), ya = rng.next(), xb = xa + rng.next(), yb = ya + 2.0 + rng.next();
+    const double fx = 100.0 * rng.next(), fy = 100.0 * rng.next(), mom = 50.0 * rng.next();
+    const NodalForcePair p = split_segment_load(xa, ya, xb, yb, fx, fy, mom);
+    EXPECT_NEAR(p.ax + p.bx, fx, 1e-12 * 100.0);
+    EXPECT_NEAR(p.ay + p.by, fy, 1e-12 * 100.0);
+    const double mx = 0.5 * (xa + xb), my = 0.5 * (ya + yb);
+    const double moment = (xa - mx) * p.ay - (ya - my) * p.ax + (xb - mx) * p.by - (yb - my) * p.bx;
+    EXPECT_NEAR(moment, mom, 1e-11 * 100.0);
+  }
+}
+
+TEST(segment_load, counter_clockwise_moment_sign_on_a_horizontal_segment) {
+  // A = (0, 0), B = (2, 0), M = +1 (counter-clockwise): B is pushed up, A down, by M / L = 0.5.
+  const NodalForcePair p = split_segment_load(0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(p.ax, 0.0);
+  EXPECT_DOUBLE_EQ(p.ay, -0.5);
+  EXPECT_DOUBLE_EQ(p.bx, 0.0);
+  EXPECT_DOUBLE_EQ(p.by, 0.5);
+  EXPECT_THROW(split_segment_load(1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0), std::invalid_argument);
+}
+
+TEST(unit_cell_mesh, end_bearing_interface_runs_down_the_column_side) {
+  const UnitCellMesh mesh = make_unit_cell_mesh({.column_half_width = 0.05, .cell_half_width = 0.15, .height = 0.4,
+                                                 .column_length = 0.4, .zones_across = 8, .zones_along_column = 16});
+  ASSERT_EQ(mesh.interface_nodes.size(), 17u);
+  ASSERT_EQ(mesh.segments.size(), 16u);
+  for (std::size_t k = 0; k < mesh.interface_nodes.size(); ++k) {
+    EXPECT_DOUBLE_EQ(mesh.grid.x[mesh.interface_nodes[k]], 0.05);
+    if (k > 0) {
+      EXPECT_LT(mesh.grid.y[mesh.interface_nodes[k]], mesh.grid.y[mesh.interface_nodes[k - 1]]);
+    }
+  }
+  EXPECT_DOUBLE_EQ(mesh.grid.y[mesh.interface_nodes.front()], 0.4);
+  EXPECT_DOUBLE_EQ(mesh.grid.y[mesh.interface_nodes.back()], 0.0);
+  for (const auto& s : mesh.segments) EXPECT_EQ(s.kind, SegmentKind::column_side);
+  EXPECT_EQ(mesh.grid.zone_count(), 8 * 16);
+  EXPECT_TRUE(mesh.axis_nodes.empty());
+}
+
+TEST(unit_cell_mesh, floating_column_interface_turns_along_the_base) {
+  const UnitCellMesh mesh =
+      make_unit_cell_mesh({.column_half_width = 0.05, .cell_half_width = 0.15, .height = 0.4, .column_length = 0.3,
+                           .zones_across = 8, .zones_along_column = 12, .zones_below_tip = 4, .zones_under_column = 3});
+  ASSERT_EQ(mesh.interface_nodes.size(), 13u + 3u);
+  const std::int32_t last = mesh.interface_nodes.back();
+  EXPECT_DOUBLE_EQ(mesh.grid.x[last], 0.0);
+  EXPECT_NEAR(mesh.grid.y[last], 0.1, 1e-12);
+  int side = 0, base = 0;
+  for (const auto& s : mesh.segments) (s.kind == SegmentKind::column_side ? side : base)++;
+  EXPECT_EQ(side, 12);
+  EXPECT_EQ(base, 3);
+  // No clay inside the column.
+  for (std::int32_t z = 0; z < mesh.grid.zone_count(); ++z) {
+    double cx = 0.0, cy = 0.0;
+    zone_center(mesh.grid, z, cx, cy);
+    EXPECT_FALSE(cx < 0.05 && cy > 0.1) << "zone " << z;
+  }
+  EXPECT_EQ(mesh.grid.zone_count(), 8 * 16 + 3 * 4);
+  EXPECT_FALSE(mesh.axis_nodes.empty());
+}
+
+TEST(coupling, lateral_pressure_through_interface_forces_gives_one_dimensional_compression) {
+  constexpr double b = 0.05, B = 0.15, H = 0.4, p = 2.0e4, bulk = 4.0e6, shear = 1.0e6;
+  const UnitCellMesh mesh = make_unit_cell_mesh(
+      {.column_half_width = b, .cell_half_width = B, .height = H, .column_length = H, .zones_across = 6,
+       .across_ratio = 1.2, .zones_along_column = 10});
+  FdmModel m = make_model(mesh.grid);
+  assign_elastic(m, all_zones(m), {bulk, shear}, 1700.0);
+  apply_unit_cell_boundaries(m, mesh, 0.0);
+  std::vector<double> fx(mesh.interface_nodes.size()), fy(mesh.interface_nodes.size());
+  std::vector<double> stiffness(mesh.interface_nodes.size(), 1.0e7);
+  set_interface_stiffness(m, mesh.interface_nodes, stiffness);
+  InterfaceKinematics kin;
+  for (int cycle = 0; cycle < 20000; ++cycle) {
+    interface_kinematics(m, mesh.interface_nodes, kin);
+    std::fill(fx.begin(), fx.end(), 0.0);
+    std::fill(fy.begin(), fy.end(), 0.0);
+    for (std::size_t k = 0; k < mesh.segments.size(); ++k) {
+      const auto& s = mesh.segments[k];
+      // The column pushes the clay outward (+x) with pressure p over the segment.
+      const double length = std::hypot(m.nodes.x[s.node_b] - m.nodes.x[s.node_a], m.nodes.y[s.node_b] - m.nodes.y[s.node_a]);
+      const NodalForcePair f = split_segment_load(m.nodes.x[s.node_a], m.nodes.y[s.node_a], m.nodes.x[s.node_b],
+                                                  m.nodes.y[s.node_b], p * length, 0.0, 0.0);
+      fx[k] += f.ax;
+      fy[k] += f.ay;
+      fx[k + 1] += f.bx;
+      fy[k + 1] += f.by;
+    }
+    add_interface_forces(m, mesh.interface_nodes, fx, fy);
+    step_coupled(m, 1.0e-5);
+  }
+  EXPECT_LT(unbalanced_force_ratio(m), 1e-6);
+  // Uniform strain eps_xx = -p / M across b..B (smooth rigid top, base and outer wall), M = K + 4G/3.
+  const double constrained = bulk + 4.0 * shear / 3.0;
+  const double u_expected = p * (B - b) / constrained;
+  for (std::int32_t i : mesh.interface_nodes) EXPECT_NEAR(m.nodes.ux[i] / u_expected, 1.0, 0.01);
+  const double lambda = bulk - 2.0 * shear / 3.0;
+  EXPECT_NEAR(footing_reaction(m, mesh.top_nodes) / (lambda * p / constrained * (B - b)), 1.0, 0.02);
+  std::printf("coupling: interface u %.6g (closed form %.6g), footing reaction %.6g (closed form %.6g)\n",
+              m.nodes.ux[mesh.interface_nodes[5]], u_expected, footing_reaction(m, mesh.top_nodes),
+              lambda * p / constrained * (B - b));
+}
+
+}  // namespace
+}  // namespace demfdm::fdm
