@@ -1,5 +1,7 @@
 #include "demfdm/common/h5_file.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -171,6 +173,28 @@ TEST(H5File, ErrorsNameFileAndObjectAndHdf5PrintsNothing) {
   EXPECT_NE(duplicate.find("cannot write dataset '/a/x' in file 'h5_errors.h5'"), std::string::npos) << duplicate;
   EXPECT_NE(missing_dataset.find("dataset '/a/y' in file 'h5_errors.h5'"), std::string::npos) << missing_dataset;
   EXPECT_NE(bad_dims.find("dims hold 4 values but 3 were given"), std::string::npos) << bad_dims;
+  std::remove(path.c_str());
+}
+
+TEST(H5File, TruncatedOrForeignFilesGiveH5Error) {
+  const std::string path = "h5_truncated.h5";
+  {
+    H5File file = H5File::create(path);
+    file.write_dataset("/x", std::vector<double>(10000, 1.0));
+  }
+  ASSERT_EQ(truncate(path.c_str(), 1000), 0);
+  EXPECT_THROW(
+      {
+        const H5File file = H5File::open_read_only(path);
+        file.read_real_dataset("/x");
+      },
+      H5Error);
+  {
+    std::FILE* out = std::fopen(path.c_str(), "wb");
+    std::fputs("not an HDF5 file at all", out);
+    std::fclose(out);
+  }
+  EXPECT_THROW(H5File::open_read_only(path), H5Error);
   std::remove(path.c_str());
 }
 

@@ -337,3 +337,66 @@ TEST(TextHash, MatchesPublishedFnv1aVectors) {
 
 }  // namespace
 }  // namespace demfdm
+
+namespace demfdm {
+namespace {
+
+// Hostile input: mutated versions of a valid scenario either parse or throw ScenarioError, and the getters
+// on whatever parsed throw nothing but ScenarioError. Deterministic (fixed seed), a few thousand cases.
+TEST(ScenarioTable, MutatedInputOnlyEverThrowsScenarioError) {
+  const std::string valid = R"([dem]
+gravity = [0.0, -9.81]
+cycles = 1000
+[dem.damping]
+local = 0.7
+[fdm]
+model = "mcc"
+[[fdm.layers]]
+thickness = 0.2
+)";
+  const std::string alphabet = "[]{}=\".,#\n\t 0123456789eE+-_abcxyz'\\\x01\x7f\xc3\xa9";
+  std::uint64_t state = 0x9e3779b97f4a7c15ull;
+  auto next = [&state] {  // splitmix64
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  };
+  int parsed = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = valid;
+    const int edits = 1 + static_cast<int>(next() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = next() % (text.size() + 1);
+      const char c = alphabet[next() % alphabet.size()];
+      switch (next() % 3) {
+        case 0: text.insert(at, 1, c); break;
+        case 1: if (at < text.size()) text[at] = c; break;
+        default: if (at < text.size()) text.erase(at, 1); break;
+      }
+    }
+    try {
+      const auto scenario = ScenarioTable::from_string(text, "fuzz.toml");
+      ++parsed;
+      try {
+        scenario.real_array("dem.gravity", ArraySize::exactly(2), RealRange::any());
+        scenario.integer("dem.cycles", IntegerRange::positive());
+        scenario.real("dem.damping.local", RealRange::closed_open(0, 1));
+        scenario.string("fdm.model", {"elastic", "mohr_coulomb", "mcc"});
+        for (const auto& layer : scenario.table_array("fdm.layers", ArraySize::at_least(1))) {
+          layer.real("thickness", RealRange::positive());
+        }
+        scenario.finish();
+      } catch (const ScenarioError& error) {
+        ASSERT_EQ(std::string(error.what()).rfind("scenario error: fuzz.toml", 0), 0u) << error.what();
+      }
+    } catch (const ScenarioError& error) {
+      ASSERT_EQ(std::string(error.what()).rfind("scenario error: fuzz.toml:", 0), 0u) << error.what();
+    }
+  }
+  // The mutations must leave a fair share parseable, or the getters above were never exercised.
+  EXPECT_GT(parsed, 300);
+}
+
+}  // namespace
+}  // namespace demfdm
