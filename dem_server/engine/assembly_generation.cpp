@@ -186,6 +186,10 @@ std::vector<std::uint32_t> generate_by_radius_expansion(Model& model, const Radi
       current *= factor;
       if (current > 1.0 - 1e-12) current = 1.0;
       model.run(spec.cycles_per_step);
+      // Let the overlaps relax before the next growth step, so they never approach the instability limit.
+      for (int extra = 0; extra < 50 && model.last_cycle().max_overlap_ratio > spec.overlap_before_growth; ++extra) {
+        model.run(spec.cycles_per_step);
+      }
     }
     model.settle(spec.equilibrium_ratio, spec.max_equilibrium_cycles);
   });

@@ -78,14 +78,16 @@ void ball_contact_kernel(BallState& balls, const NeighbourList& list, BallPairHi
         cj = radius[j] - 0.5 * overlap;
         vt -= omega[i] * ci + omega[j] * cj;
       }
-      const double trial = shear_force[p] - pp.ks * vt * dt;
+      const double fs_old = shear_force[p];
+      const double trial = fs_old - pp.ks * vt * dt;
       const double limit = pp.friction * fn_elastic;
       double fs = trial;
       bool sliding = false;
       if (std::fabs(trial) > limit) {
         fs = std::copysign(limit, trial);
         sliding = true;
-        if constexpr (Energy) friction_loss += (trial * trial - fs * fs) / (2.0 * pp.ks);
+        // PFC slip energy: mean shear force times the slip part of the displacement, (trial - fs) / ks.
+        if constexpr (Energy) friction_loss += 0.5 * (fs_old + fs) * (trial - fs) / pp.ks;
       }
       shear_force[p] = fs;
       double ft = fs;
@@ -107,13 +109,14 @@ void ball_contact_kernel(BallState& balls, const NeighbourList& list, BallPairHi
       // PFC rrlinear: kr = ks Rbar^2, |Mr| <= mu_r Rbar Fn, Rbar = ri rj / (ri + rj).
       const double rbar = radius[i] * radius[j] / rsum;
       const double kr = pp.ks * rbar * rbar;
-      const double trial = rolling_moment[p] - kr * (omega[j] - omega[i]) * dt;
+      const double mr_old = rolling_moment[p];
+      const double trial = mr_old - kr * (omega[j] - omega[i]) * dt;
       const double limit = pp.rolling_friction * rbar * fn_elastic;
       double mr = trial;
       if (std::fabs(trial) > limit) {
         mr = std::copysign(limit, trial);
         if constexpr (Energy) {
-          if (kr > 0.0) friction_loss += (trial * trial - mr * mr) / (2.0 * kr);
+          if (kr > 0.0) friction_loss += 0.5 * (mr_old + mr) * (trial - mr) / kr;
         }
       }
       rolling_moment[p] = mr;

@@ -374,7 +374,9 @@ double Model::cycle(double requested_dt) {
 }
 
 void Model::check_energy_growth() {
-  // Mechanical energy minus external work can only fall (dissipation); growth means the integration is unstable.
+  // Between two checks, mechanical energy (kinetic + strain) can only grow by the external work done (walls,
+  // gravity); dissipation only lowers it. Growth beyond that means the integration is unstable. The external
+  // work is known when energy tracking is on, or is zero when there is no gravity and no wall moved.
   const bool external_work_known = settings_.features.energy;
   const bool no_external_work = settings_.gravity_x == 0.0 && settings_.gravity_y == 0.0 && !walls_moved_since_check_;
   walls_moved_since_check_ = false;
@@ -383,23 +385,21 @@ void Model::check_energy_growth() {
     return;
   }
   const EnergyState e = energy_state();
-  double value = e.kinetic + e.strain;
-  if (external_work_known) {
-    value += budget_.friction + budget_.viscous + budget_.local_damping - budget_.wall_work - budget_.body_work;
+  const double mechanical = e.kinetic + e.strain;
+  const double work = external_work_known ? budget_.wall_work + budget_.body_work : 0.0;
+  if (energy_reference_valid_) {
+    const double work_since = work - energy_work_reference_;
+    const double limit = energy_reference_ + work_since +
+                         settings_.energy_growth_tolerance * (energy_reference_ + std::fabs(work_since)) + 1e-300;
+    if (mechanical > limit) {
+      throw InstabilityError(cycle_, "assembly", "kinetic + strain energy (J)", mechanical, limit,
+                             fmt::format("grew by more than the external work {:.6g} J since cycle {}", work_since,
+                                         cycle_ - settings_.stability_check_interval));
+    }
   }
-  if (!energy_reference_valid_) {
-    energy_reference_ = value;
-    energy_reference_valid_ = true;
-    return;
-  }
-  const double scale = std::max({std::fabs(energy_reference_), e.kinetic + e.strain,
-                                 std::fabs(budget_.wall_work) + std::fabs(budget_.body_work)});
-  const double limit = energy_reference_ + settings_.energy_growth_tolerance * scale + 1e-300;
-  if (value > limit) {
-    throw InstabilityError(cycle_, "assembly", "energy (kinetic + strain - external work) J", value, limit,
-                           "kinetic energy grows without external work");
-  }
-  if (!external_work_known) energy_reference_ = std::min(energy_reference_, value);
+  energy_reference_ = mechanical;
+  energy_work_reference_ = work;
+  energy_reference_valid_ = true;
 }
 
 void Model::run(std::uint64_t cycles) {
@@ -441,7 +441,21 @@ EnergyState Model::energy_state() const {
     const std::uint32_t f = wall_contacts_.feature[c];
     const std::uint32_t s = (f & 1u) ? walls_.node_segment_list[walls_.node_segment_start[f >> 1]] : (f >> 1);
     const PairParameters& pp = wall_parameters_[walls_.material[s]];
-    const double overlap = wall_contacts_.overlap[c];
+    // Overlap at the current positions (the list holds the one of the last force evaluation, a step old).
+    const std::uint32_t b = wall_contacts_.ball[c];
+    double px, py;
+    if (f & 1u) {
+      px = walls_.nodes.x[f >> 1];
+      py = walls_.nodes.y[f >> 1];
+    } else {
+      const double ax = walls_.nodes.x[walls_.node_a[s]], ay = walls_.nodes.y[walls_.node_a[s]];
+      const double ex = walls_.nodes.x[walls_.node_b[s]] - ax, ey = walls_.nodes.y[walls_.node_b[s]] - ay;
+      const double len2 = ex * ex + ey * ey;
+      const double t = len2 > 0.0 ? std::clamp(((balls_.x[b] - ax) * ex + (balls_.y[b] - ay) * ey) / len2, 0.0, 1.0) : 0.0;
+      px = ax + t * ex;
+      py = ay + t * ey;
+    }
+    const double overlap = std::max(0.0, balls_.radius[b] - std::hypot(balls_.x[b] - px, balls_.y[b] - py));
     e.strain += 0.5 * pp.kn * overlap * overlap;
     if (pp.ks > 0.0) e.strain += wall_contacts_.shear_force[c] * wall_contacts_.shear_force[c] / (2.0 * pp.ks);
     const double r = balls_.radius[wall_contacts_.ball[c]];

@@ -145,6 +145,7 @@ void Model::save(std::ostream& out) const {
   w.pod(walls_moved_since_check_);
   w.pod(energy_reference_valid_);
   w.pod(energy_reference_);
+  w.pod(energy_work_reference_);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
 
@@ -189,6 +190,7 @@ Model Model::load(std::istream& in) {
   r.pod(m.walls_moved_since_check_);
   r.pod(m.energy_reference_valid_);
   r.pod(m.energy_reference_);
+  r.pod(m.energy_work_reference_);
   const std::size_t n = m.balls_.x.size();
   for (const auto* v : {&m.balls_.y, &m.balls_.vx, &m.balls_.vy, &m.balls_.omega, &m.balls_.radius, &m.balls_.mass,
                         &m.balls_.inv_mass, &m.balls_.inv_inertia, &m.balls_.fx, &m.balls_.fy, &m.balls_.moment}) {

@@ -164,7 +164,7 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
         if (std::fabs(trial) > limit) {
           fs = std::copysign(limit, trial);
           sliding = true;
-          if (features.energy) result.friction_dissipation += (trial * trial - fs * fs) / (2.0 * pp.ks);
+          if (features.energy) result.friction_dissipation += 0.5 * (shear + fs) * (trial - fs) / pp.ks;
         }
         shear = fs;
         ft = fs;
@@ -186,7 +186,7 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
         double mr = trial;
         if (std::fabs(trial) > limit) {
           mr = std::copysign(limit, trial);
-          if (features.energy && kr > 0.0) result.friction_dissipation += (trial * trial - mr * mr) / (2.0 * kr);
+          if (features.energy && kr > 0.0) result.friction_dissipation += 0.5 * (rolling + mr) * (trial - mr) / kr;
         }
         rolling = mr;
         ball_moment += mr;

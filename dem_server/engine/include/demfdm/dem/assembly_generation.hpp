@@ -20,6 +20,7 @@ struct RadiusExpansion {
   double initial_scale = 0.6;       // radii at placement, relative to the final ones
   double growth_per_step = 1.01;    // radius factor per expansion step
   std::uint64_t cycles_per_step = 40;
+  double overlap_before_growth = 0.02;  // largest overlap / radius at which the next growth step may start
   double equilibrium_ratio = 1e-3;  // unbalanced force ratio that ends the final cycling
   std::uint64_t max_equilibrium_cycles = 20000;
   std::uint64_t max_balls = 2000000;

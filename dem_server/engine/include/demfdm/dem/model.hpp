@@ -78,8 +78,11 @@ class Model {
   // Mean |net force| over balls (contact + body forces) / mean |contact force| over contacts (PFC's ratio).
   double unbalanced_force_ratio();
 
-  // Marks the neighbour list stale (e.g. after moving balls or wall nodes by hand).
-  void invalidate_neighbours() { needs_rebuild_ = true; }
+  // Marks the neighbour list stale and restarts the energy-growth reference (after editing state by hand).
+  void invalidate_neighbours() {
+    needs_rebuild_ = true;
+    reset_energy_reference();
+  }
   const NeighbourList& neighbours() const { return list_; }
   const WallContactList& wall_contacts() const { return wall_contacts_; }
 
@@ -119,7 +122,8 @@ class Model {
   EnergyBudget budget_;
   bool walls_moved_since_check_ = false;
   bool energy_reference_valid_ = false;
-  double energy_reference_ = 0.0;
+  double energy_reference_ = 0.0;       // kinetic + strain at the last check
+  double energy_work_reference_ = 0.0;  // external work done up to the last check
 };
 
 }  // namespace demfdm::dem

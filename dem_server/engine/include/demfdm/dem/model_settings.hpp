@@ -17,7 +17,8 @@ struct ModelSettings {
   ContactFeatures features;
   double max_overlap_ratio = 0.1;           // overlap / smaller radius above which the run is unstable
   std::uint32_t stability_check_interval = 100;  // cycles between energy-growth checks
-  double energy_growth_tolerance = 0.05;    // relative growth of (mechanical energy - external work) tolerated
+  double energy_growth_tolerance = 0.05;    // growth of kinetic + strain energy beyond the external work between
+                                            // two checks, relative to the energy at the first
 };
 
 }  // namespace demfdm::dem

@@ -1,0 +1,119 @@
+// The engine refuses a fixed step above the critical one, and detects instability (overlap, non-finite state,
+// energy growth) with a diagnostic naming the cycle, the entity and the quantity.
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "demfdm/dem/instability_error.hpp"
+#include "demfdm/dem/model.hpp"
+#include "test_assemblies.hpp"
+
+namespace demfdm::dem {
+namespace {
+
+Model packed_model() {
+  ModelSettings s;
+  Model m(s, {testing::gravel(0.5)}, {testing::steel(0.3)});
+  testing::add_box(m, 0.1);
+  testing::add_packing(m, 0.1, 9, 0.2);
+  return m;
+}
+
+TEST(StabilityGuard, FixedStepAboveCriticalIsRefused) {
+  Model m = packed_model();
+  const double critical = m.critical_timestep();
+  ASSERT_GT(critical, 0.0);
+  m.settings().timestep = 1.5 * critical;
+  try {
+    m.cycle();
+    FAIL() << "a step of 1.5 x critical was accepted";
+  } catch (const TimestepRefusedError& e) {
+    EXPECT_DOUBLE_EQ(e.requested(), 1.5 * critical);
+    EXPECT_NE(std::string(e.what()).find("force_timestep"), std::string::npos) << e.what();
+  }
+  m.settings().timestep = 0.9 * critical;
+  EXPECT_NO_THROW(m.run(10));
+}
+
+// Critical step of a single disk-disk contact pair, against the mass-spring formula it is built on.
+TEST(StabilityGuard, CriticalStepMatchesMassSpringEstimate) {
+  ModelSettings s;
+  BallMaterial b = testing::gravel(0.5);
+  Model m(s, {b}, {});
+  m.add_ball(0.0, 0.0, 0.005);
+  m.add_ball(0.0101, 0.0, 0.005);
+  const double mass = m.balls().mass[0];
+  const double k_sum = 0.5 * b.kn + 0.5 * b.ks;  // one contact, ball stiffnesses in series
+  const double translational = std::sqrt(mass / k_sum);
+  const double rotational = std::sqrt(0.5 * mass * 0.005 * 0.005 / (0.5 * b.ks * 0.005 * 0.005));
+  EXPECT_DOUBLE_EQ(m.critical_timestep(), std::min(translational, rotational));
+}
+
+TEST(StabilityGuard, ForcedLargeStepIsDetectedAsInstability) {
+  Model m = packed_model();
+  m.settings().timestep = 4.0 * m.critical_timestep();
+  m.settings().force_timestep = true;
+  try {
+    m.run(20000);
+    FAIL() << "an unstable run went on silently";
+  } catch (const InstabilityError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("instability at cycle " + std::to_string(e.cycle())), std::string::npos) << what;
+    EXPECT_FALSE(e.entity().empty());
+    EXPECT_GT(e.value(), e.limit());
+    EXPECT_LT(e.cycle(), 20000u);
+  }
+}
+
+TEST(StabilityGuard, OverlapBeyondLimitNamesBothBalls) {
+  ModelSettings s;
+  Model m(s, {testing::gravel(0.5)}, {});
+  m.add_ball(0.0, 0.0, 0.01);
+  m.add_ball(0.0185, 0.0, 0.01);  // overlap 0.0015 = 0.15 of the radius
+  try {
+    m.cycle();
+    FAIL() << "overlap ratio 0.15 > 0.1 was accepted";
+  } catch (const InstabilityError& e) {
+    EXPECT_EQ(e.quantity(), "overlap ratio");
+    EXPECT_NEAR(e.value(), 0.15, 1e-9);
+    EXPECT_EQ(std::string(e.what()), "instability at cycle 1: ball 0 overlap ratio 0.15 > 0.1 (contact with ball 1)");
+  }
+}
+
+TEST(StabilityGuard, NonFiniteStateIsDetected) {
+  Model m = packed_model();
+  m.balls().vx[3] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    m.cycle();
+    FAIL() << "NaN velocity went on silently";
+  } catch (const InstabilityError& e) {
+    // Within the cycle the NaN reaches the ball's contact partners too; the first non-finite ball is named.
+    EXPECT_EQ(e.entity().rfind("ball ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+    EXPECT_EQ(e.cycle(), 1u);
+  }
+}
+
+TEST(StabilityGuard, EnergyGrowthWithoutWorkIsDetected) {
+  // Energy injected by hand between checks, with no gravity and still walls, must be flagged.
+  ModelSettings s;
+  s.stability_check_interval = 10;
+  s.local_damping = 0.0;
+  Model m(s, {testing::gravel(0.5)}, {testing::steel(0.3)});
+  testing::add_box(m, 0.2);
+  testing::add_gas(m, 4, 0.2, 0.1, 3);
+  m.run(10);  // first check sets the reference
+  for (double& v : m.balls().vx) v *= 3.0;  // not through invalidate_neighbours(): the model cannot know
+  try {
+    m.run(10);
+    FAIL() << "kinetic energy grew ninefold without external work";
+  } catch (const InstabilityError& e) {
+    EXPECT_EQ(e.entity(), "assembly");
+    EXPECT_EQ(e.cycle(), 20u);
+  }
+}
+
+}  // namespace
+}  // namespace demfdm::dem
