@@ -85,6 +85,7 @@ TEST(StabilityGuard, OverlapBeyondLimitNamesBothBalls) {
 TEST(StabilityGuard, NonFiniteStateIsDetected) {
   Model m = packed_model();
   m.balls().vx[3] = std::numeric_limits<double>::quiet_NaN();
+  const std::uint64_t next_cycle = m.cycle_count() + 1;
   try {
     m.cycle();
     FAIL() << "NaN velocity went on silently";
@@ -92,7 +93,7 @@ TEST(StabilityGuard, NonFiniteStateIsDetected) {
     // Within the cycle the NaN reaches the ball's contact partners too; the first non-finite ball is named.
     EXPECT_EQ(e.entity().rfind("ball ", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
-    EXPECT_EQ(e.cycle(), 1u);
+    EXPECT_EQ(e.cycle(), next_cycle);
   }
 }
 
