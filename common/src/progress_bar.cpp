@@ -79,6 +79,13 @@ void ProgressBar::finish() {
   draw(last_done_, options_.clock(), true);
 }
 
+void ProgressBar::break_line() {
+  if (options_.quiet || !interactive_ || !line_open_) return;
+  std::fputc('\n', options_.stream);
+  std::fflush(options_.stream);
+  line_open_ = false;
+}
+
 void ProgressBar::draw(std::uint64_t done, double now, bool final_line) {
   const double elapsed = std::max(0.0, now - start_time_);
   const double fraction = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
@@ -95,6 +102,7 @@ void ProgressBar::draw(std::uint64_t done, double now, bool final_line) {
                        std::string(static_cast<std::size_t>(kWidth - filled), '-'), 100.0 * fraction, done, total_,
                        options_.unit, format_rate(rate), format_duration(elapsed), format_duration(eta));
     if (final_line) line += "\n";
+    line_open_ = !final_line;
   } else {
     line = fmt::format("{}: {:5.1f}% {}/{} {} {}/s elapsed {} ETA {}\n", options_.label, 100.0 * fraction, done,
                        total_, options_.unit, format_rate(rate), format_duration(elapsed), format_duration(eta));

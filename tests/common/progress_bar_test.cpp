@@ -98,6 +98,24 @@ TEST(ProgressBar, InteractiveRedrawsAtMostFourTimesASecond) {
   EXPECT_NE(text.find("10.0k/s"), std::string::npos) << text;
 }
 
+TEST(ProgressBar, BreakLineEndsTheBarBeforeOtherOutput) {
+  ProgressCapture capture;
+  double now = 0.0;
+  ProgressBar bar(100, options_for(capture, &now, true));
+  bar.break_line();  // nothing drawn yet: nothing to end
+  now = 1.0;
+  bar.update(10);
+  bar.break_line();
+  std::fputs("log line\n", capture.stream());
+  bar.break_line();  // already ended: no empty line
+  now = 2.0;
+  bar.update(20);
+  bar.finish();
+  const std::string text = capture.text();
+  EXPECT_NE(text.find("\x1b[K\nlog line\n\r"), std::string::npos) << text;
+  EXPECT_EQ(count_of(text, "\n"), 3u);
+}
+
 TEST(ProgressBar, EtaIsLinearExtrapolation) {
   ProgressCapture capture;
   double now = 0.0;

@@ -34,6 +34,10 @@ class ProgressBar {
   // Prints the final state (with a newline on a terminal). Idempotent.
   void finish();
 
+  // Call before writing anything else (a log line) to the same stream: on a terminal, ends the bar's line so
+  // the text does not land inside it; the next redraw starts a fresh bar line. No-op in plain mode.
+  void break_line();
+
   // Number of lines/redraws printed so far (for tests and to check the throttling).
   std::uint64_t draw_count() const { return draw_count_; }
 
@@ -44,6 +48,7 @@ class ProgressBar {
   ProgressOptions options_;
   bool interactive_ = false;
   bool finished_ = false;
+  bool line_open_ = false;  // interactive: the cursor is at the end of a drawn bar
   double start_time_ = 0.0;
   double last_draw_time_ = 0.0;
   double next_plain_fraction_ = 0.0;

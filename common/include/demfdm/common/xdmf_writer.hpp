@@ -64,7 +64,9 @@ std::string quad_grid_series_xdmf(std::string_view h5_file, std::string_view ser
                                   const std::vector<XdmfQuadGridStep>& steps);
 
 // Writes `text` to `path` through a temporary file and a rename, so a reader (or a killed run) never sees a
-// half-written file. Rewrite the .xmf after each snapshot. Throws std::runtime_error naming the path.
+// half-written file. Rewrite the .xmf after each snapshot; each rewrite costs about 1 KB of XML per step so far
+// (so the total grows with the square of the snapshot count: past a few hundred snapshots, rewrite every k-th
+// time and once at the end). Throws std::runtime_error naming the path.
 void write_text_file_atomically(const std::string& path, std::string_view text);
 
 }  // namespace demfdm
