@@ -46,7 +46,6 @@ ProgressBar::ProgressBar(std::uint64_t total, ProgressOptions options)
   interactive_ = options_.interactive.value_or(options_.stream != nullptr && ::isatty(::fileno(options_.stream)) == 1);
   start_time_ = options_.clock();
   last_draw_time_ = start_time_;
-  next_plain_fraction_ = options_.plain_fraction_step;
 }
 
 ProgressBar::~ProgressBar() { finish(); }
@@ -60,15 +59,14 @@ void ProgressBar::update(std::uint64_t done) {
     return;
   }
   const double fraction = total_ > 0 ? static_cast<double>(last_done_) / static_cast<double>(total_) : 1.0;
-  const bool fraction_due = options_.plain_fraction_step > 0.0 && fraction >= next_plain_fraction_ && fraction < 1.0;
+  // Fraction steps counted as integers (with a little slack for rounding: 3 * 0.1 > 0.3 in binary).
+  const double step = options_.plain_fraction_step > 0.0 ? std::floor(fraction / options_.plain_fraction_step + 1e-9)
+                                                          : 0.0;
+  const bool fraction_due = step > last_plain_step_ && fraction < 1.0;
   const bool time_due = options_.plain_interval_s > 0.0 && now - last_draw_time_ >= options_.plain_interval_s;
   if (fraction_due || time_due) {
     draw(last_done_, now, false);
-    if (options_.plain_fraction_step > 0.0) {
-      // Next line at the next multiple of the step above the present fraction.
-      next_plain_fraction_ =
-          (std::floor(fraction / options_.plain_fraction_step + 1e-9) + 1.0) * options_.plain_fraction_step;
-    }
+    last_plain_step_ = std::max(last_plain_step_, step);
   }
 }
 

@@ -60,6 +60,9 @@ TEST(ProgressBar, PlainOutputPrintsEveryTenPercent) {
   EXPECT_EQ(count_of(text, "\n"), 10u);
   EXPECT_EQ(count_of(text, "\r"), 0u);
   EXPECT_NE(text.find("dem:  50.0% 500/1000 cycles 100/s elapsed 5.0s ETA 5.0s\n"), std::string::npos) << text;
+  // 3 * 0.1 and 7 * 0.1 round above 0.3 and 0.7: the lines must still come at exactly 30 % and 70 %.
+  EXPECT_NE(text.find("dem:  30.0% 300/1000"), std::string::npos) << text;
+  EXPECT_NE(text.find("dem:  70.0% 700/1000"), std::string::npos) << text;
   EXPECT_NE(text.find("dem: 100.0% 1000/1000 cycles 100/s elapsed 10.0s ETA 0.0s\n"), std::string::npos) << text;
 }
 

@@ -51,7 +51,7 @@ class ProgressBar {
   bool line_open_ = false;  // interactive: the cursor is at the end of a drawn bar
   double start_time_ = 0.0;
   double last_draw_time_ = 0.0;
-  double next_plain_fraction_ = 0.0;
+  double last_plain_step_ = 0.0;  // plain mode: index of the last fraction step printed
   std::uint64_t last_done_ = 0;
   std::uint64_t draw_count_ = 0;
 };

@@ -1,0 +1,30 @@
+#pragma once
+#include "demfdm/common/plane_strain_conversion.hpp"
+#include "demfdm/common/scenario_table.hpp"
+
+namespace demfdm {
+
+// The [cell] table of a coupled unit-cell scenario, read by both sides: the laboratory (axisymmetric) cell and
+// its equivalent plane-strain cell (plane_strain_conversion.hpp: equal area replacement ratio, Hird et al. 1992).
+struct UnitCellDimensions {
+  AxisymmetricUnitCell axisymmetric;  // R, r_c
+  PlaneStrainUnitCell plane_strain;   // B, b_c = a_s B
+  double area_ratio = 0.0;            // a_s
+  double height = 0.0;                // H (m)
+  double column_length = 0.0;         // L (m), 0 for no column; L = H: end-bearing
+  double thickness = 1.0;             // out-of-plane thickness of the plane-strain model (m)
+  bool has_column() const { return column_length > 0.0; }
+  bool end_bearing() const { return column_length >= height; }
+};
+
+// Reads [cell]:
+//   cell_radius      R (m)             > 0
+//   column_radius    r_c (m)           0 < r_c < R (ignored when column_length = 0)
+//   height           H (m)             > 0
+//   column_length    L (m)             0 <= L <= H (0: untreated clay; default H)
+//   thickness        t (m)             > 0 (default 1)
+//   half_width       B (m)             > 0 (default R)
+// Errors name the file, the key, the value and what is allowed.
+UnitCellDimensions read_unit_cell_dimensions(const ScenarioTable& cell);
+
+}  // namespace demfdm

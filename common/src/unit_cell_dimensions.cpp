@@ -1,0 +1,27 @@
+#include "demfdm/common/unit_cell_dimensions.hpp"
+
+#include <fmt/format.h>
+
+namespace demfdm {
+
+UnitCellDimensions read_unit_cell_dimensions(const ScenarioTable& cell) {
+  UnitCellDimensions d;
+  d.axisymmetric.cell_radius = cell.real("cell_radius", RealRange::positive());
+  d.height = cell.real("height", RealRange::positive());
+  d.column_length = cell.real("column_length", d.height, RealRange::closed(0.0, d.height));
+  d.thickness = cell.real("thickness", 1.0, RealRange::positive());
+  const double half_width = cell.real("half_width", d.axisymmetric.cell_radius, RealRange::positive());
+  if (d.has_column()) {
+    d.axisymmetric.column_radius =
+        cell.real("column_radius", RealRange::open(0.0, d.axisymmetric.cell_radius));
+    d.plane_strain = equal_area_ratio_plane_strain_cell(d.axisymmetric, half_width);
+    d.area_ratio = area_replacement_ratio(d.axisymmetric);
+  } else {
+    cell.ignore("column_radius");
+    d.plane_strain.cell_half_width = half_width;
+    d.plane_strain.column_half_width = 0.0;
+  }
+  return d;
+}
+
+}  // namespace demfdm
