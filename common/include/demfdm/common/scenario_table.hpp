@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "demfdm/common/array_size.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/value_range.hpp"
 
