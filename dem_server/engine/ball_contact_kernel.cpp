@@ -30,6 +30,7 @@ void ball_contact_kernel(BallState& balls, const NeighbourList& list, BallPairHi
   double* rolling_moment = history.rolling_moment.data();
   const PairParameters* params = table.entries.data();
   const std::size_t material_count = table.material_count;
+  const bool uniform = material_count == 1;  // one material: skip the per-contact table lookup
 
   double worst = result.worst_overlap_ratio;
   std::uint32_t worst_first = result.worst_first, worst_second = result.worst_second;
@@ -47,9 +48,18 @@ void ball_contact_kernel(BallState& balls, const NeighbourList& list, BallPairHi
       continue;
     }
     ++contacts;
-    const PairParameters& pp = params[material[i] * material_count + material[j]];
+    const PairParameters& pp = uniform ? params[0] : params[material[i] * material_count + material[j]];
     const double d = std::sqrt(d2);
-    const double inv_d = 1.0 / d;
+    double inv_d, mstar = 0.0;
+    if constexpr (Viscous) {
+      // One division for both 1/d and m* = 1 / (1/m_i + 1/m_j): q = 1 / (d (1/m_i + 1/m_j)).
+      const double inv_mass_sum = inv_mass[i] + inv_mass[j];
+      const double q = 1.0 / (d * inv_mass_sum);
+      inv_d = q * inv_mass_sum;
+      mstar = q * d;
+    } else {
+      inv_d = 1.0 / d;
+    }
     const double nx = dx * inv_d, ny = dy * inv_d;  // unit normal from i to j
     const double overlap = rsum - d;
     const double rmin = std::min(radius[i], radius[j]);
@@ -61,11 +71,11 @@ void ball_contact_kernel(BallState& balls, const NeighbourList& list, BallPairHi
     const double fn_elastic = pp.kn * overlap;
     const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
     double fn = fn_elastic;
-    double mstar = 0.0;
     if constexpr (Viscous) {
-      mstar = 1.0 / (inv_mass[i] + inv_mass[j]);
       const double vn = dvx * nx + dvy * ny;
-      const double cn = 2.0 * pp.beta_n * std::sqrt(pp.kn * mstar) + pp.gamma_n * mstar;
+      // c_n = 2 beta_n sqrt(kn m*) + gamma_n m*; the square root only when a damping ratio is set.
+      double cn = pp.gamma_n * mstar;
+      if (pp.beta_n != 0.0) cn += 2.0 * pp.beta_n * std::sqrt(pp.kn * mstar);
       fn -= cn * vn;
       if constexpr (Energy) viscous_loss += cn * vn * vn * dt;
     }
@@ -92,7 +102,7 @@ void ball_contact_kernel(BallState& balls, const NeighbourList& list, BallPairHi
       shear_force[p] = fs;
       double ft = fs;
       if constexpr (Viscous) {
-        if (!sliding) {
+        if (!sliding && pp.beta_s != 0.0) {
           const double cs = 2.0 * pp.beta_s * std::sqrt(pp.ks * mstar);
           ft -= cs * vt;
           if constexpr (Energy) viscous_loss += cs * vt * vt * dt;

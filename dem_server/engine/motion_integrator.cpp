@@ -7,10 +7,10 @@ namespace demfdm::dem {
 
 namespace {
 
-// sign(v) with sign(0) = 0, as in PFC's local damping.
-inline double sign_of(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+// sign(v) with sign(0) = 0, as in PFC's local damping; branch-free (velocity signs are unpredictable).
+inline double sign_of(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
 
-template <bool Rotation, bool Energy>
+template <bool Rotation, bool Energy, bool Damping>
 void integrate(BallState& balls, double gx, double gy, double alpha, double dt, const NeighbourList& list,
                MotionResult& result) {
   const std::size_t n = balls.size();
@@ -32,8 +32,11 @@ void integrate(BallState& balls, double gx, double gy, double alpha, double dt, 
     const double m = mass[i];
     const double force_x = fx[i] + m * gx, force_y = fy[i] + m * gy;
     const double vx0 = vx[i], vy0 = vy[i];
-    const double damp_x = -alpha * std::fabs(force_x) * sign_of(vx0);
-    const double damp_y = -alpha * std::fabs(force_y) * sign_of(vy0);
+    double damp_x = 0.0, damp_y = 0.0;
+    if constexpr (Damping) {
+      damp_x = -alpha * std::fabs(force_x) * sign_of(vx0);
+      damp_y = -alpha * std::fabs(force_y) * sign_of(vy0);
+    }
     const double vx1 = vx0 + (force_x + damp_x) * inv_mass[i] * dt;
     const double vy1 = vy0 + (force_y + damp_y) * inv_mass[i] * dt;
     if constexpr (Energy) {
@@ -50,7 +53,8 @@ void integrate(BallState& balls, double gx, double gy, double alpha, double dt, 
     if constexpr (Rotation) {
       const double torque = moment[i];
       const double w0 = omega[i];
-      const double damp_w = -alpha * std::fabs(torque) * sign_of(w0);
+      double damp_w = 0.0;
+      if constexpr (Damping) damp_w = -alpha * std::fabs(torque) * sign_of(w0);
       const double w1 = w0 + (torque + damp_w) * inv_inertia[i] * dt;
       if constexpr (Energy) damping -= damp_w * 0.5 * (w0 + w1) * dt;
       omega[i] = w1;
@@ -72,13 +76,13 @@ void integrate(BallState& balls, double gx, double gy, double alpha, double dt, 
 
 void integrate_motion(BallState& balls, double gravity_x, double gravity_y, double alpha, double dt,
                       bool rotation, bool track_energy, const NeighbourList& list, MotionResult& result) {
-  if (rotation) {
-    if (track_energy) integrate<true, true>(balls, gravity_x, gravity_y, alpha, dt, list, result);
-    else integrate<true, false>(balls, gravity_x, gravity_y, alpha, dt, list, result);
-  } else {
-    if (track_energy) integrate<false, true>(balls, gravity_x, gravity_y, alpha, dt, list, result);
-    else integrate<false, false>(balls, gravity_x, gravity_y, alpha, dt, list, result);
-  }
+  using Integrator = void (*)(BallState&, double, double, double, double, const NeighbourList&, MotionResult&);
+  static constexpr Integrator kIntegrators[8] = {
+      &integrate<false, false, false>, &integrate<true, false, false>, &integrate<false, true, false>,
+      &integrate<true, true, false>,   &integrate<false, false, true>, &integrate<true, false, true>,
+      &integrate<false, true, true>,   &integrate<true, true, true>};
+  const int bits = (rotation ? 1 : 0) | (track_energy ? 2 : 0) | (alpha != 0.0 ? 4 : 0);
+  kIntegrators[bits](balls, gravity_x, gravity_y, alpha, dt, list, result);
 }
 
 }  // namespace demfdm::dem
