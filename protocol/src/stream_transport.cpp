@@ -12,8 +12,6 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
-#include <boost/asio/read.hpp>
-#include <boost/asio/write.hpp>
 #include <optional>
 #include <thread>
 
@@ -40,10 +38,21 @@ long long to_ms(std::chrono::milliseconds d) { return static_cast<long long>(d.c
 
 }  // namespace
 
+// What the completion handler of the one pending operation reports.
+struct Completion {
+  bool done = false;
+  error_code error;
+  std::size_t bytes = 0;
+};
+
 struct StreamTransport::Impl {
   Impl(const TransportOptions& opts, std::string text) : options(opts), description(std::move(text)) {}
 
-  asio::io_context io{1};  // one thread drives it: lets Asio skip its internal locking
+  // Only one thread at a time drives this io_context, so Asio may skip its internal locking.
+  asio::io_context io{BOOST_ASIO_CONCURRENCY_HINT_UNSAFE};
+  // Keeps io from stopping whenever it runs out of work: a stop and restart per operation would cost an
+  // extra reactor interrupt (a system call) on every frame.
+  asio::executor_work_guard<asio::io_context::executor_type> work{io.get_executor()};
   asio::generic::stream_protocol::socket socket{io};
   TransportOptions options;
   std::string description;
@@ -54,28 +63,97 @@ struct StreamTransport::Impl {
   std::optional<ProtocolError> send_failure;
   bool closed = false;
 
-  // Drives the one pending operation until it completes or `deadline` passes; on the deadline the
-  // operation is cancelled and completes with operation_aborted (Asio blocking_tcp_client pattern).
-  void run_until(Clock::time_point deadline) {
-    io.run_until(deadline);
-    if (!io.stopped()) {
+  // Runs handlers until the pending operation has completed or `deadline` has passed; at the deadline
+  // `cancel` makes the operation complete with operation_aborted. The time-out pattern of Asio's
+  // blocking_tcp_client example, with run_one_until because of the work guard.
+  template <typename Cancel>
+  void drive(const Completion& c, Clock::time_point deadline, Cancel cancel) {
+    while (!c.done && io.run_one_until(deadline) != 0) {
+    }
+    if (c.done) return;
+    cancel();
+    while (!c.done) io.run_one();
+  }
+
+  // Waits through the reactor until the socket is ready for `what`; false if the deadline came first.
+  bool wait_until(asio::socket_base::wait_type what, Clock::time_point deadline) {
+    Completion c;
+    socket.async_wait(what, bind_handler_memory(handler_memory, [&c](const error_code& ec) {
+                        c.done = true;
+                        c.error = ec;
+                      }));
+    drive(c, deadline, [this] {
       error_code ignored;
       socket.cancel(ignored);
-      io.run();
+    });
+    return c.error != asio::error::operation_aborted;  // other errors show up in the next read or write
+  }
+
+  // Moves exactly `size` bytes. The socket is non-blocking: whatever the kernel can take or give at once
+  // is moved without the reactor (a cycle's frame is usually complete when its first byte is), and only
+  // when the socket runs dry does the call wait for readiness, until the deadline. Completes with
+  // operation_aborted at the deadline, with eof or another error when the connection fails; `bytes`
+  // counts what was moved.
+  template <typename Move>
+  Completion transfer(std::size_t size, asio::socket_base::wait_type what, Clock::time_point deadline, Move move) {
+    Completion c;
+    while (true) {
+      while (c.bytes < size) {
+        const std::size_t n = move(c.bytes, c.error);
+        if (c.error) break;
+        c.bytes += n;
+      }
+      if (c.bytes == size) {
+        c.error = {};
+        return c;
+      }
+      if (c.error != asio::error::would_block && c.error != asio::error::try_again) return c;
+      if (!wait_until(what, deadline)) {
+        c.error = asio::error::operation_aborted;
+        return c;
+      }
     }
   }
 
-  error_code read_exactly(std::byte* data, std::size_t size, Clock::time_point deadline, std::size_t& transferred) {
-    error_code result = kPending;
-    transferred = 0;
-    io.restart();
-    asio::async_read(socket, asio::buffer(data, size),
-                     bind_handler_memory(handler_memory, [&result, &transferred](const error_code& ec, std::size_t n) {
-                       result = ec;
-                       transferred = n;
-                     }));
-    run_until(deadline);
-    return result;
+  // Reads exactly `size` bytes through the reactor: async_read_some, whose own speculative read takes what
+  // has arrived and otherwise parks the operation in epoll without re-arming it (async_wait would cost an
+  // epoll_ctl per frame). Used for the header, when the peer has usually not answered yet.
+  Completion read_through_reactor(std::byte* data, std::size_t size, Clock::time_point deadline) {
+    Completion total;
+    while (total.bytes < size) {
+      Completion c;
+      socket.async_read_some(asio::buffer(data + total.bytes, size - total.bytes),
+                             bind_handler_memory(handler_memory, [&c](const error_code& ec, std::size_t n) {
+                               c.done = true;
+                               c.error = ec;
+                               c.bytes = n;
+                             }));
+      drive(c, deadline, [this] {
+        error_code ignored;
+        socket.cancel(ignored);
+      });
+      total.bytes += c.bytes;
+      if (c.error) {
+        total.error = c.error;
+        return total;
+      }
+    }
+    return total;
+  }
+
+  // Reads exactly `size` bytes, trying the socket directly first. Used for the payload, which has
+  // usually arrived together with its header.
+  Completion read_exactly(std::byte* data, std::size_t size, Clock::time_point deadline) {
+    return transfer(size, asio::socket_base::wait_read, deadline, [this, data, size](std::size_t done, error_code& ec) {
+      return socket.read_some(asio::buffer(data + done, size - done), ec);
+    });
+  }
+
+  Completion write_all(const std::byte* data, std::size_t size, Clock::time_point deadline) {
+    return transfer(size, asio::socket_base::wait_write, deadline,
+                    [this, data, size](std::size_t done, error_code& ec) {
+                      return socket.write_some(asio::buffer(data + done, size - done), ec);
+                    });
   }
 
   [[noreturn]] void fail_receive(ErrorCode code, std::string message, std::uint64_t cycle = ProtocolError::kNoCycle) {
@@ -84,7 +162,9 @@ struct StreamTransport::Impl {
   }
 };
 
-StreamTransport::StreamTransport(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+StreamTransport::StreamTransport(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {
+  impl_->socket.non_blocking(true);
+}
 
 StreamTransport::~StreamTransport() { close(); }
 
@@ -107,26 +187,18 @@ void StreamTransport::send_frame(std::span<const std::byte> frame) {
   Impl& s = *impl_;
   if (s.closed) throw ProtocolError(ErrorCode::kInternal, fmt::format("{}: send_frame after close", s.description));
   if (s.send_failure) throw *s.send_failure;
-  error_code result = kPending;
-  std::size_t written = 0;
-  s.io.restart();
-  asio::async_write(s.socket, asio::buffer(frame.data(), frame.size()),
-                    bind_handler_memory(s.handler_memory, [&result, &written](const error_code& ec, std::size_t n) {
-                      result = ec;
-                      written = n;
-                    }));
-  s.run_until(Clock::now() + s.options.send_timeout);
-  if (!result) return;
-  if (result == asio::error::operation_aborted) {
+  const Completion c = s.write_all(frame.data(), frame.size(), Clock::now() + s.options.send_timeout);
+  if (!c.error) return;
+  if (c.error == asio::error::operation_aborted) {
     // Part of the frame may be on the wire: the stream is no longer framed in either direction.
     s.send_failure.emplace(ErrorCode::kTimeout,
                            fmt::format("{}: peer took no frame data for {} ms ({} of {} bytes sent)", s.description,
-                                       to_ms(s.options.send_timeout), written, frame.size()));
+                                       to_ms(s.options.send_timeout), c.bytes, frame.size()));
     s.receive_failure = s.send_failure;
     throw *s.send_failure;
   }
   s.send_failure.emplace(ErrorCode::kPeerClosed,
-                         fmt::format("{}: sending a frame failed, peer gone: {}", s.description, result.message()));
+                         fmt::format("{}: sending a frame failed, peer gone: {}", s.description, c.error.message()));
   throw *s.send_failure;
 }
 
@@ -136,8 +208,9 @@ void StreamTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::
   if (s.receive_failure) throw *s.receive_failure;
   const auto deadline = Clock::now() + timeout;
 
-  std::size_t got = 0;
-  error_code ec = s.read_exactly(s.header.data(), kHeaderBytes, deadline, got);
+  Completion c = s.read_through_reactor(s.header.data(), kHeaderBytes, deadline);
+  const error_code& ec = c.error;
+  const std::size_t got = c.bytes;
   if (ec) {
     if (ec == asio::error::operation_aborted) {
       const auto message = fmt::format("{}: no complete frame within {} ms ({} of {} header bytes arrived)",
@@ -167,17 +240,17 @@ void StreamTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::
   std::copy(s.header.begin(), s.header.end(), frame.begin());
   if (header.payload_length == 0) return;
 
-  ec = s.read_exactly(frame.data() + kHeaderBytes, header.payload_length, deadline, got);
+  c = s.read_exactly(frame.data() + kHeaderBytes, header.payload_length, deadline);
   if (!ec) return;
   if (ec == asio::error::operation_aborted) {
     s.fail_receive(ErrorCode::kTimeout,
                    fmt::format("{}: frame incomplete after {} ms ({} of {} payload bytes arrived)", s.description,
-                               to_ms(timeout), got, header.payload_length),
+                               to_ms(timeout), c.bytes, header.payload_length),
                    header.cycle);
   }
   if (is_peer_gone(ec)) {
     s.fail_receive(ErrorCode::kTruncated,
-                   fmt::format("{}: peer closed the connection after {} of {} payload bytes", s.description, got,
+                   fmt::format("{}: peer closed the connection after {} of {} payload bytes", s.description, c.bytes,
                                header.payload_length),
                    header.cycle);
   }
@@ -226,15 +299,16 @@ void connect_with_retry(StreamImpl& s, const typename Protocol::endpoint& endpoi
   error_code last = kPending;
   while (true) {
     typename Protocol::socket socket(s.io);
-    error_code result = kPending;
-    s.io.restart();
-    socket.async_connect(endpoint, [&result](const error_code& ec) { result = ec; });
-    s.io.run_until(deadline);
-    if (!s.io.stopped()) {
+    Completion c;
+    socket.async_connect(endpoint, [&c](const error_code& ec) {
+      c.done = true;
+      c.error = ec;
+    });
+    s.drive(c, deadline, [&socket] {
       error_code ignored;
       socket.close(ignored);
-      s.io.run();
-    }
+    });
+    const error_code result = c.error;
     if (!result) {
       set_no_delay(socket);
       s.socket = asio::generic::stream_protocol::socket(std::move(socket));

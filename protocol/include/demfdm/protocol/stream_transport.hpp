@@ -10,9 +10,10 @@
 namespace demfdm::protocol {
 
 // Frames over a connected byte stream: TCP (TCP_NODELAY set) or a Unix domain socket, through Boost.Asio.
-// Every wait is an asynchronous Asio operation driven by io_context::run_until(deadline), the time-out
-// pattern of Asio's blocking_tcp_client example; Asio keeps the per-operation handler memory, so the
-// steady-state frame path does not allocate.
+// The socket is non-blocking: bytes the kernel already holds (or can take) move at once, and only a socket
+// that runs dry is waited on, by an Asio async_wait driven with io_context::run_one_until(deadline) (the
+// time-out pattern of Asio's blocking_tcp_client example). The wait's handler lives in a fixed block, so
+// the steady-state frame path does not allocate.
 class StreamTransport final : public Transport {
  public:
   struct Impl;
