@@ -27,3 +27,10 @@ add_test(NAME transport.mpi_contract
 set_tests_properties(transport.mpi_contract PROPERTIES
   TIMEOUT 120
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl=self,vader;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_plm=isolated")
+
+# The benchmark still runs end to end (a few iterations of each case, no timing asserted).
+if(TARGET bench_protocol)
+  add_test(NAME transport.bench_protocol_runs
+           COMMAND $<TARGET_FILE:bench_protocol> --benchmark_min_time=0.01 --benchmark_filter=/100)
+  set_tests_properties(transport.bench_protocol_runs PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "unix +100 ")
+endif()
