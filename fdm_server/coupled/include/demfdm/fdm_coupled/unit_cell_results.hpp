@@ -1,0 +1,54 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "demfdm/common/h5_file.hpp"
+#include "demfdm/common/history_writer.hpp"
+#include "demfdm/common/scenario_table.hpp"
+#include "demfdm/fdm_coupled/unit_cell_scene.hpp"
+
+namespace demfdm::fdm_coupled {
+
+// One row of the unit cell's load-settlement history (results.h5 /history/<name>).
+struct UnitCellHistoryRow {
+  double cycle = 0, time = 0, settlement = 0;           // -, s, m
+  double stress_total = 0, stress_column = 0, stress_clay = 0;  // Pa, mean vertical stress under the footing
+  double load_column = 0, load_clay = 0;                 // N (over the thickness)
+  double unbalanced_force_ratio = 0;                     // FDM side (FLAC's maximum ratio)
+  double dem_unbalanced_force_ratio = 0, max_overlap_ratio = 0, dem_kinetic_energy = 0;
+  double interface_force_x = 0, interface_force_y = 0;   // sum of the nodal forces the clay received (N)
+  double segment_force_x = 0, segment_force_y = 0;       // sum of the segment loads the DEM sent (N)
+};
+
+struct UnitCellSummary {
+  double final_settlement = 0, stress_total = 0, stress_column = 0, stress_clay = 0;
+  double stress_concentration_ratio = 0;  // stress_column / stress_clay (NaN without a column)
+  double max_bulging = 0;                 // largest outward displacement of the column side (m)
+  double depth_of_max_bulging = 0;        // below the top (m)
+  double bulging_depth = 0;               // depth down to which the bulge exceeds half its maximum (m)
+  std::uint64_t cycles = 0;
+  double wall_time = 0;                   // s
+  double max_unbalanced_force_ratio_loading = 0;  // largest FDM ratio sampled while loading (quasi-static check)
+  std::string completion;                 // "complete" or "interrupted"
+};
+
+// DIR/results.h5 (history flushed as the run goes, interface profiles at the snapshot settlements, scene
+// and code version as attributes) and DIR/summary.json at the end.
+class UnitCellResults {
+ public:
+  UnitCellResults(const std::string& out_dir, const UnitCellScene& scene, const ScenarioTable* scenario);
+  void append(const UnitCellHistoryRow& row);
+  // Column-side node positions (bottom to top) at a snapshot.
+  void interface_profile(std::uint64_t index, double settlement, std::uint64_t cycle, const std::vector<double>& x,
+                         const std::vector<double>& y);
+  void write_summary(const UnitCellSummary& summary);
+  void flush();
+
+ private:
+  std::string out_dir_;
+  H5File file_;
+  std::unique_ptr<HistoryWriter> history_;
+};
+
+}  // namespace demfdm::fdm_coupled

@@ -1,0 +1,69 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "demfdm/common/scenario_table.hpp"
+#include "demfdm/common/unit_cell_dimensions.hpp"
+#include "demfdm/fdm/materials.hpp"
+#include "demfdm/fdm/unit_cell.hpp"
+
+namespace demfdm::fdm_coupled {
+
+enum class ClayModel : std::uint8_t { elastic, mohr_coulomb, modified_cam_clay };
+
+// The FDM side's part of a coupled unit-cell scenario (scenarios/stone_column_unit_cell.toml): the clay,
+// its grid, the footing and the coupling settings. [cell] is shared with the DEM side; [column] belongs to
+// the DEM side and is not read here.
+struct ClaySettings {
+  ClayModel model = ClayModel::mohr_coulomb;
+  double density = 1700.0;         // kg/m^3
+  double gravity = 9.81;           // m/s^2
+  double k0 = 0.6;                 // lateral earth pressure coefficient at rest
+  double initial_vertical_stress = 0.0;  // Pa (compression positive): surcharge at the surface
+  fdm::ElasticProperties elastic;
+  fdm::MohrCoulombProperties mohr_coulomb;
+  fdm::CamClayProperties cam_clay;
+  double overconsolidation_ratio = 1.0;
+  double initial_void_ratio = 1.5;
+  double pore_fluid_stiffness = 0.0;  // K_w / n (Pa); 0: drained
+  double local_damping = 0.8;
+};
+
+struct LoadingSettings {
+  double target_settlement = 0.03;  // m
+  double footing_velocity = 0.01;   // m/s (simulated time), downward
+  std::int64_t settle_cycles = 2000;  // coupled cycles with the footing at rest before loading
+};
+
+struct CouplingSettings {
+  double time_step = 0.0;          // s; 0 = the DEM side's critical step times time_step_safety
+  double time_step_safety = 0.8;
+  std::int64_t position_interval = 100;   // send interface positions every this many cycles
+  std::int64_t history_interval = 50;     // cycles between history rows
+  std::vector<double> snapshot_settlements = {0.005, 0.01, 0.02, 0.03};  // m
+  std::int64_t checkpoint_interval = 0;   // cycles; 0: none
+  bool use_node_stiffness = true;         // add the DEM contact stiffness to the clay's mass scaling
+};
+
+struct UnitCellScene {
+  UnitCellDimensions cell;
+  ClaySettings clay;
+  fdm::UnitCellGeometry grid;  // geometry filled from `cell`
+  LoadingSettings loading;
+  CouplingSettings coupling;
+  std::string text;
+  std::uint64_t text_hash = 0;
+  std::string source;
+};
+
+// Reads [cell], [clay], [clay.grid], [loading], [coupling]; accepts [column], [quick] and [dem] without
+// reading them (other tools' sections); rejects every other unknown key. Errors are ScenarioError naming the
+// file, key, value and what is allowed.
+UnitCellScene read_unit_cell_scene(const ScenarioTable& root);
+
+// The built-in default scene of fdm_server (used when started without --scene): the stone-column unit cell,
+// small and short enough for a conformance run.
+const char* default_unit_cell_scene_text();
+
+}  // namespace demfdm::fdm_coupled

@@ -1,0 +1,346 @@
+#include "demfdm/fdm_coupled/coupled_fdm_side.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "demfdm/common/stop_signal.hpp"
+#include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/coupling.hpp"
+#include "demfdm/fdm/measurement.hpp"
+#include "demfdm/fdm/segment_load.hpp"
+#include "demfdm/fdm/solver.hpp"
+
+namespace demfdm::fdm_coupled {
+
+using protocol::BoundaryKind;
+
+CoupledFdmSide::CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* scenario, Options options)
+    : scene_(scene), options_(std::move(options)), cell_(build_clay_unit_cell(scene)) {
+  results_ = std::make_unique<UnitCellResults>(options_.out_dir, scene_, scenario);
+  build_interface();
+  started_ = last_progress_ = std::chrono::steady_clock::now();
+}
+
+CoupledFdmSide::~CoupledFdmSide() = default;
+
+std::uint64_t CoupledFdmSide::offered_capabilities() const {
+  std::uint64_t c = protocol::capability::kSnapshot;
+  if (scene_.coupling.use_node_stiffness) c |= protocol::capability::kNodeStiffness;
+  return c;
+}
+
+// Protocol nodes: the clay's interface nodes walked so that the column lies on the left of every segment
+// (SPEC.md 5.4), i.e. from the base (or the tip on the axis) up the column side, then the loading plate's two
+// virtual nodes over the column, the symmetry axis and, for an end-bearing column, the rigid base's corner.
+void CoupledFdmSide::build_interface() {
+  if (!scene_.cell.has_column()) return;
+  const auto& mesh = cell_.mesh;
+  const auto& grid = cell_.mesh.grid;
+  auto& d = definition_;
+  d.thickness = scene_.cell.thickness;
+  d.time_step = 1.0;
+  auto add = [&](ProtocolNode n, std::uint32_t id) {
+    nodes_.push_back(n);
+    d.node_id.push_back(id);
+    d.node_x.push_back(n.grid_node >= 0 ? grid.x[n.grid_node] : n.x);
+    d.node_y.push_back(n.grid_node >= 0 ? grid.y[n.grid_node] : n.y);
+    return nodes_.size() - 1;
+  };
+  auto segment = [&](std::size_t a, std::size_t b, BoundaryKind k) {
+    d.segment_a.push_back(static_cast<std::uint32_t>(a));
+    d.segment_b.push_back(static_cast<std::uint32_t>(b));
+    d.segment_boundary.push_back(k);
+    return d.segment_a.size() - 1;
+  };
+  // mesh.interface_nodes runs from the top of the side down (and along the base to the axis): reverse it.
+  std::vector<std::int32_t> chain(mesh.interface_nodes.rbegin(), mesh.interface_nodes.rend());
+  for (auto g : chain) add({g, 0, 0, false}, static_cast<std::uint32_t>(g));
+  const double b = scene_.cell.plane_strain.column_half_width;
+  const double h = scene_.cell.height;
+  for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+    const bool on_side = std::abs(grid.x[chain[k]] - b) < 1e-12 * (1 + b) &&
+                         std::abs(grid.x[chain[k + 1]] - b) < 1e-12 * (1 + b);
+    grid_segments_.push_back(segment(k, k + 1, on_side ? BoundaryKind::kColumnSide : BoundaryKind::kColumnBase));
+    if (on_side) {
+      if (side_nodes_.empty() || side_nodes_.back() != k) side_nodes_.push_back(k);
+      side_nodes_.push_back(k + 1);
+    }
+  }
+  const auto virtual_id = [&](std::uint32_t k) { return static_cast<std::uint32_t>(grid.node_count()) + k; };
+  const auto plate_right = add({-1, b, h, true}, virtual_id(0));
+  const auto plate_left = add({-1, 0.0, h, true}, virtual_id(1));
+  plate_segment_ = segment(plate_right, plate_left, BoundaryKind::kLoadingPlate);
+  if (scene_.cell.end_bearing()) {
+    const auto corner = add({-1, 0.0, 0.0, false}, virtual_id(2));
+    segment(plate_left, corner, BoundaryKind::kSymmetryAxis);
+    segment(corner, 0, BoundaryKind::kRigidBase);
+  } else {
+    segment(plate_left, 0, BoundaryKind::kSymmetryAxis);
+  }
+  // Every grid node of the chain receives loads.
+  load_nodes_.assign(chain.begin(), chain.end());
+  load_fx_.assign(chain.size(), 0.0);
+  load_fy_.assign(chain.size(), 0.0);
+}
+
+protocol::InterfaceDefinition CoupledFdmSide::interface_definition() {
+  if (!scene_.cell.has_column()) {
+    throw std::runtime_error("this scene has no column (cell.column_length = 0): run it with `fdm_server run`");
+  }
+  return definition_;
+}
+
+void CoupledFdmSide::on_interface_ack(const protocol::InterfaceAck& ack, std::uint64_t accepted) {
+  accepted_ = accepted;
+  const double limit = ack.critical_time_step;
+  if (scene_.coupling.time_step > 0.0) {
+    if (scene_.coupling.time_step > limit) {
+      throw std::runtime_error(fmt::format(
+          "{}: coupling.time_step = {} s exceeds the dem side's critical time step {} s; lower it or set 0 (auto)",
+          scene_.source, scene_.coupling.time_step, limit));
+    }
+    dt_ = scene_.coupling.time_step;
+  } else {
+    dt_ = scene_.coupling.time_step_safety * limit;
+  }
+}
+
+bool CoupledFdmSide::interrupted() const { return stop_requested(); }
+
+bool CoupledFdmSide::prepare_cycle(std::uint64_t cycle, protocol::CycleVelocities& out) {
+  if (settlement_ >= scene_.loading.target_settlement - 1e-15) return false;
+  auto& m = cell_.model;
+  const bool load_now = static_cast<std::int64_t>(cycle) > scene_.loading.settle_cycles;
+  const double v = load_now ? scene_.loading.footing_velocity : 0.0;
+  if (v != footing_velocity_ || cycle == 1) {
+    fdm::set_footing_velocity(m, cell_.mesh.top_nodes, -v);
+    footing_velocity_ = v;
+  }
+  loading_ = load_now;
+
+  // Positions at the start of the cycle, sent periodically so the DEM walls cannot drift.
+  const bool send_positions =
+      !nodes_.empty() && (cycle == 1 || cycle % static_cast<std::uint64_t>(scene_.coupling.position_interval) == 0);
+  out.has_positions = send_positions;
+  const std::size_t n = nodes_.size();
+  if (send_positions) {
+    out.x.resize(n);
+    out.y.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& p = nodes_[i];
+      out.x[i] = p.grid_node >= 0 ? m.nodes.x[p.grid_node] : p.x;
+      out.y[i] = p.grid_node >= 0 ? m.nodes.y[p.grid_node] : p.y;
+    }
+  }
+
+  if (have_loads_) fdm::add_interface_forces(m, load_nodes_, load_fx_, load_fy_);
+  if (!stiffness_nodes_.empty()) {
+    fdm::set_interface_stiffness(m, stiffness_nodes_, stiffness_values_);
+    stiffness_nodes_.clear();
+  }
+  fdm::step_coupled(m, dt_);
+  ++cycles_;
+
+  out.time_step = dt_;
+  out.time = time_;
+  out.vx.resize(n);
+  out.vy.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& p = nodes_[i];
+    if (p.grid_node >= 0) {
+      out.vx[i] = m.nodes.vx[p.grid_node];
+      out.vy[i] = m.nodes.vy[p.grid_node];
+    } else {
+      out.vx[i] = 0.0;
+      out.vy[i] = p.on_plate ? -v : 0.0;
+      p.y += out.vy[i] * dt_;
+    }
+  }
+  time_ += dt_;
+  settlement_ += v * dt_;
+  if (nodes_.empty()) record(cycle);  // no reply will come
+  return true;
+}
+
+void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
+  // Split each clay segment's load to its two nodes (force and moment kept: segment_load.hpp).
+  const auto& m = cell_.model;
+  std::fill(load_fx_.begin(), load_fx_.end(), 0.0);
+  std::fill(load_fy_.begin(), load_fy_.end(), 0.0);
+  segment_fx_ = segment_fy_ = 0.0;
+  for (auto j : grid_segments_) {
+    const auto a = definition_.segment_a[j], b = definition_.segment_b[j];
+    const auto ga = nodes_[a].grid_node, gb = nodes_[b].grid_node;
+    const auto pair = fdm::split_segment_load(m.nodes.x[ga], m.nodes.y[ga], m.nodes.x[gb], m.nodes.y[gb], f.fx[j],
+                                              f.fy[j], f.moment[j]);
+    load_fx_[a] += pair.ax;
+    load_fy_[a] += pair.ay;
+    load_fx_[b] += pair.bx;
+    load_fy_[b] += pair.by;
+    segment_fx_ += f.fx[j];
+    segment_fy_ += f.fy[j];
+  }
+  // The coupling forces are per metre out of plane in the FDM; the DEM's loads are over its thickness t.
+  const double per_metre = 1.0 / definition_.thickness;
+  applied_fx_ = applied_fy_ = 0.0;
+  for (std::size_t i = 0; i < load_fx_.size(); ++i) {
+    load_fx_[i] *= per_metre;
+    load_fy_[i] *= per_metre;
+    applied_fx_ += load_fx_[i];
+    applied_fy_ += load_fy_[i];
+  }
+  applied_fx_ *= definition_.thickness;
+  applied_fy_ *= definition_.thickness;
+  have_loads_ = true;
+  if (f.has_stiffness) {
+    stiffness_nodes_.clear();
+    stiffness_values_.clear();
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      if (nodes_[i].grid_node < 0) continue;
+      stiffness_nodes_.push_back(nodes_[i].grid_node);
+      stiffness_values_.push_back(f.node_stiffness[i] * per_metre);
+    }
+  }
+  column_load_ = f.fy[plate_segment_];
+  dem_summary_ = f.summary;
+  record(f.cycle);
+}
+
+void CoupledFdmSide::record(std::uint64_t cycle) {
+  const auto& m = cell_.model;
+  const double t = scene_.cell.thickness;
+  const double B = scene_.cell.plane_strain.cell_half_width;
+  const double b = scene_.cell.plane_strain.column_half_width;
+  UnitCellHistoryRow r;
+  r.cycle = static_cast<double>(cycle);
+  r.time = time_;
+  r.settlement = settlement_;
+  r.load_clay = fdm::footing_reaction(m, cell_.mesh.top_nodes) * t;
+  r.load_column = column_load_;
+  r.stress_clay = r.load_clay / ((B - b) * t);
+  r.stress_column = b > 0.0 ? r.load_column / (b * t) : std::numeric_limits<double>::quiet_NaN();
+  r.stress_total = (r.load_clay + r.load_column) / (B * t);
+  const bool sample = cycle % static_cast<std::uint64_t>(scene_.coupling.history_interval) == 0 ||
+                      settlement_ >= scene_.loading.target_settlement - 1e-15;
+  if (sample) {
+    r.unbalanced_force_ratio = fdm::unbalanced_force_ratio(m);
+    if (loading_) max_ratio_loading_ = std::max(max_ratio_loading_, r.unbalanced_force_ratio);
+  } else {
+    r.unbalanced_force_ratio = last_row_.unbalanced_force_ratio;
+  }
+  r.dem_unbalanced_force_ratio = dem_summary_.unbalanced_force_ratio;
+  r.max_overlap_ratio = dem_summary_.max_overlap_ratio;
+  r.dem_kinetic_energy = dem_summary_.kinetic_energy;
+  r.interface_force_x = applied_fx_;
+  r.interface_force_y = applied_fy_;
+  r.segment_force_x = segment_fx_;
+  r.segment_force_y = segment_fy_;
+  last_row_ = r;
+  if (sample) results_->append(r);
+  maybe_progress(cycle, false);
+}
+
+void CoupledFdmSide::maybe_progress(std::uint64_t cycle, bool force) {
+  if (!options_.progress_lines) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (!force && now - last_progress_ < std::chrono::milliseconds(250)) return;
+  last_progress_ = now;
+  std::printf(
+      "{\"event\": \"progress\", \"cycle\": %llu, \"settlement\": %.9g, \"target\": %.9g, \"stress_total\": %.9g, "
+      "\"loading\": %s}\n",
+      static_cast<unsigned long long>(cycle), settlement_, scene_.loading.target_settlement, last_row_.stress_total,
+      loading_ ? "true" : "false");
+  std::fflush(stdout);
+}
+
+std::optional<std::string> CoupledFdmSide::snapshot_due(std::uint64_t cycle) {
+  const auto& s = scene_.coupling.snapshot_settlements;
+  if (next_snapshot_ >= s.size() || settlement_ + 1e-15 < s[next_snapshot_]) return std::nullopt;
+  while (next_snapshot_ < s.size() && settlement_ + 1e-15 >= s[next_snapshot_]) ++next_snapshot_;
+  results_->interface_profile(snapshots_written_++, settlement_, cycle, side_x(), side_y());
+  return fmt::format("settlement-{:.3f}mm", settlement_ * 1000.0);
+}
+
+std::vector<double> CoupledFdmSide::side_x() const {
+  std::vector<double> x;
+  for (auto i : side_nodes_) x.push_back(cell_.model.nodes.x[nodes_[i].grid_node]);
+  return x;
+}
+std::vector<double> CoupledFdmSide::side_y() const {
+  std::vector<double> y;
+  for (auto i : side_nodes_) y.push_back(cell_.model.nodes.y[nodes_[i].grid_node]);
+  return y;
+}
+
+UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
+  UnitCellSummary s;
+  s.final_settlement = settlement_;
+  s.stress_total = last_row_.stress_total;
+  s.stress_column = last_row_.stress_column;
+  s.stress_clay = last_row_.stress_clay;
+  s.stress_concentration_ratio = scene_.cell.has_column() && s.stress_clay != 0.0
+                                     ? s.stress_column / s.stress_clay
+                                     : std::numeric_limits<double>::quiet_NaN();
+  // Bulging: outward displacement of the column side (x - b) against depth below the current top.
+  const auto x = side_x();
+  const auto y = side_y();
+  const double b = scene_.cell.plane_strain.column_half_width;
+  double top = -1e300;
+  for (double v : y) top = std::max(top, v);
+  std::size_t imax = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] - b > x[imax] - b) imax = i;
+  }
+  if (!x.empty() && x[imax] - b > 0.0) {
+    s.max_bulging = x[imax] - b;
+    s.depth_of_max_bulging = top - y[imax];
+    double deepest = s.depth_of_max_bulging;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (x[i] - b >= 0.5 * s.max_bulging) deepest = std::max(deepest, top - y[i]);
+    }
+    s.bulging_depth = deepest;
+  }
+  s.cycles = cycles_;
+  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  s.max_unbalanced_force_ratio_loading = max_ratio_loading_;
+  s.completion = completion;
+  return s;
+}
+
+void CoupledFdmSide::finish(protocol::ShutdownReason reason) {
+  if (finished_) return;
+  finished_ = true;
+  const std::string completion = reason == protocol::ShutdownReason::kComplete ? "complete" : "interrupted";
+  if (!side_nodes_.empty()) results_->interface_profile(snapshots_written_++, settlement_, cycles_, side_x(), side_y());
+  results_->write_summary(summarize(completion));
+  maybe_progress(cycles_, true);
+  if (options_.progress_lines) {
+    std::printf("{\"event\": \"done\", \"cycle\": %llu, \"settlement\": %.9g, \"completion\": \"%s\"}\n",
+                static_cast<unsigned long long>(cycles_), settlement_, completion.c_str());
+    std::fflush(stdout);
+  }
+}
+
+void CoupledFdmSide::run_alone(double time_step) {
+  dt_ = time_step;
+  protocol::CycleVelocities scratch;
+  std::uint64_t cycle = 0;
+  while (!stop_requested() && prepare_cycle(cycle + 1, scratch)) {
+    ++cycle;
+    if (!nodes_.empty()) {
+      protocol::CycleForces none;
+      none.cycle = cycle;
+      none.fx.assign(definition_.segment_count(), 0.0);
+      none.fy.assign(definition_.segment_count(), 0.0);
+      none.moment.assign(definition_.segment_count(), 0.0);
+      apply_loads(none);
+    }
+  }
+  finish(stop_requested() ? protocol::ShutdownReason::kInterrupted : protocol::ShutdownReason::kComplete);
+}
+
+}  // namespace demfdm::fdm_coupled

@@ -1,0 +1,102 @@
+#include "demfdm/fdm_coupled/unit_cell_results.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "demfdm/common/run_metadata.hpp"
+#include "demfdm/common/snapshot_group.hpp"
+#include "demfdm/common/version.hpp"
+
+namespace demfdm::fdm_coupled {
+namespace {
+
+const std::vector<std::string> kColumns = {
+    "cycle", "time", "settlement", "stress_total", "stress_column", "stress_clay", "load_column", "load_clay",
+    "unbalanced_force_ratio", "dem_unbalanced_force_ratio", "max_overlap_ratio", "dem_kinetic_energy",
+    "interface_force_x", "interface_force_y", "segment_force_x", "segment_force_y"};
+
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+
+}  // namespace
+
+UnitCellResults::UnitCellResults(const std::string& out_dir, const UnitCellScene& scene, const ScenarioTable* scenario)
+    : out_dir_(out_dir), file_(H5File::create((std::filesystem::path(out_dir) / "results.h5").string())) {
+  if (scenario) {
+    stamp_run_metadata(file_, *scenario, "fdm");
+  } else {
+    file_.set_string_attribute("/", "code_version", code_version());
+  }
+  file_.set_string_attribute("/", "scenario", scene.text);
+  file_.set_string_attribute("/", "scenario_file", scene.source);
+  const auto& c = scene.cell;
+  file_.ensure_group("/geometry");
+  file_.set_real_attribute("/geometry", "cell_half_width", c.plane_strain.cell_half_width);
+  file_.set_real_attribute("/geometry", "column_half_width", c.plane_strain.column_half_width);
+  file_.set_real_attribute("/geometry", "height", c.height);
+  file_.set_real_attribute("/geometry", "column_length", c.column_length);
+  file_.set_real_attribute("/geometry", "thickness", c.thickness);
+  file_.set_real_attribute("/geometry", "area_replacement_ratio", c.area_ratio);
+  file_.set_real_attribute("/geometry", "axisymmetric_cell_radius", c.axisymmetric.cell_radius);
+  file_.set_real_attribute("/geometry", "axisymmetric_column_radius", c.axisymmetric.column_radius);
+  history_ = std::make_unique<HistoryWriter>(file_, "/history", kColumns, HistoryOptions{4096, 0, 20});
+  file_.set_string_attribute("/history", "units",
+                             "cycle -, time s, settlement m, stress_* Pa (compression positive), load_* N over the "
+                             "thickness, forces N");
+}
+
+void UnitCellResults::append(const UnitCellHistoryRow& r) {
+  history_->append({r.cycle, r.time, r.settlement, r.stress_total, r.stress_column, r.stress_clay, r.load_column,
+                    r.load_clay, r.unbalanced_force_ratio, r.dem_unbalanced_force_ratio, r.max_overlap_ratio,
+                    r.dem_kinetic_energy, r.interface_force_x, r.interface_force_y, r.segment_force_x,
+                    r.segment_force_y});
+}
+
+void UnitCellResults::interface_profile(std::uint64_t index, double settlement, std::uint64_t cycle,
+                                        const std::vector<double>& x, const std::vector<double>& y) {
+  const std::string g = fmt::format("/interface/{:06d}", index);
+  file_.write_dataset(g + "/x", std::span<const double>(x));
+  file_.write_dataset(g + "/y", std::span<const double>(y));
+  file_.set_real_attribute(g, "settlement", settlement);
+  file_.set_integer_attribute(g, "cycle", static_cast<std::int64_t>(cycle));
+  history_->flush();
+}
+
+void UnitCellResults::flush() { history_->flush(); }
+
+void UnitCellResults::write_summary(const UnitCellSummary& s) {
+  history_->flush();
+  const std::string json = fmt::format(
+      "{{\n"
+      "  \"final_settlement_m\": {},\n"
+      "  \"stress_total_Pa\": {},\n"
+      "  \"stress_column_Pa\": {},\n"
+      "  \"stress_clay_Pa\": {},\n"
+      "  \"stress_concentration_ratio\": {},\n"
+      "  \"max_bulging_m\": {},\n"
+      "  \"depth_of_max_bulging_m\": {},\n"
+      "  \"bulging_depth_m\": {},\n"
+      "  \"cycles\": {},\n"
+      "  \"wall_time_s\": {},\n"
+      "  \"max_unbalanced_force_ratio_loading\": {},\n"
+      "  \"completion\": \"{}\",\n"
+      "  \"code_version\": \"{}\"\n"
+      "}}\n",
+      json_number(s.final_settlement), json_number(s.stress_total), json_number(s.stress_column),
+      json_number(s.stress_clay), json_number(s.stress_concentration_ratio), json_number(s.max_bulging),
+      json_number(s.depth_of_max_bulging), json_number(s.bulging_depth), s.cycles, json_number(s.wall_time),
+      json_number(s.max_unbalanced_force_ratio_loading), s.completion, code_version());
+  const auto path = std::filesystem::path(out_dir_) / "summary.json";
+  const auto tmp = std::filesystem::path(out_dir_) / "summary.json.tmp";
+  {
+    std::ofstream f(tmp);
+    f << json;
+  }
+  std::filesystem::rename(tmp, path);
+  file_.set_string_attribute("/", "summary", json);
+  file_.flush();
+}
+
+}  // namespace demfdm::fdm_coupled

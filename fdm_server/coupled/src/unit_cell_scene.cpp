@@ -1,0 +1,144 @@
+#include "demfdm/fdm_coupled/unit_cell_scene.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace demfdm::fdm_coupled {
+namespace {
+
+double degrees(double deg) { return deg * std::numbers::pi / 180.0; }
+
+// Bulk and shear modulus from Young's modulus and Poisson's ratio (plane strain uses the 3D moduli).
+void moduli(double young, double poisson, double& bulk, double& shear) {
+  bulk = young / (3.0 * (1.0 - 2.0 * poisson));
+  shear = young / (2.0 * (1.0 + poisson));
+}
+
+}  // namespace
+
+UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
+  UnitCellScene s;
+  s.text = root.text();
+  s.text_hash = root.text_hash();
+  s.source = root.source_name();
+  root.ignore("title");
+  root.ignore("description");
+  root.ignore("column");
+  root.ignore("quick");
+  root.ignore("dem");
+
+  s.cell = read_unit_cell_dimensions(root.table("cell"));
+
+  const auto clay = root.table("clay");
+  const std::string model = clay.string("model", "mohr_coulomb", {"elastic", "mohr_coulomb", "mcc"});
+  s.clay.density = clay.real("density", 1700.0, RealRange::positive());
+  s.clay.gravity = clay.real("gravity", 9.81, RealRange::non_negative());
+  s.clay.k0 = clay.real("k0", 0.6, RealRange::open_closed(0.0, 3.0));
+  s.clay.initial_vertical_stress = clay.real("initial_vertical_stress", 0.0, RealRange::non_negative());
+  s.clay.local_damping = clay.real("local_damping", 0.8, RealRange::closed_open(0.0, 1.0));
+  if (model == "elastic") {
+    s.clay.model = ClayModel::elastic;
+    const auto e = clay.table("elastic");
+    moduli(e.real("young", RealRange::positive()), e.real("poisson", RealRange::closed_open(0.0, 0.5)),
+           s.clay.elastic.bulk_modulus, s.clay.elastic.shear_modulus);
+  } else if (model == "mohr_coulomb") {
+    s.clay.model = ClayModel::mohr_coulomb;
+    const auto m = clay.table("mohr_coulomb");
+    auto& p = s.clay.mohr_coulomb;
+    moduli(m.real("young", RealRange::positive()), m.real("poisson", RealRange::closed_open(0.0, 0.5)),
+           p.bulk_modulus, p.shear_modulus);
+    p.cohesion = m.real("cohesion", RealRange::non_negative());
+    const double phi = m.real("friction_angle", 0.0, RealRange::closed_open(0.0, 90.0));
+    p.friction_angle = degrees(phi);
+    p.dilation_angle = degrees(m.real("dilation_angle", 0.0, RealRange::closed(0.0, phi)));
+    p.tension_limit = m.real("tension_limit", 0.0, RealRange::non_negative());
+  } else {
+    s.clay.model = ClayModel::modified_cam_clay;
+    const auto m = clay.table("mcc");
+    auto& p = s.clay.cam_clay;
+    p.lambda = m.real("lambda", RealRange::positive());
+    p.kappa = m.real("kappa", RealRange::open(0.0, p.lambda));
+    p.critical_state_ratio = m.real("critical_state_ratio", RealRange::positive());
+    p.poisson_ratio = m.real("poisson", RealRange::closed_open(0.0, 0.5));
+    s.clay.overconsolidation_ratio = m.real("ocr", 1.0, RealRange::at_least(1.0));
+    s.clay.initial_void_ratio = m.real("initial_void_ratio", RealRange::positive());
+    s.clay.pore_fluid_stiffness = m.real("pore_fluid_stiffness", 0.0, RealRange::non_negative());
+    if (s.clay.initial_vertical_stress <= 0.0 && s.clay.gravity <= 0.0) {
+      throw m.error("lambda", "needs a non-zero initial stress: set 'clay.initial_vertical_stress' > 0 or gravity");
+    }
+  }
+  // Unused model tables are accepted (a scene may carry parameters of several models to switch between).
+  for (const char* t : {"elastic", "mohr_coulomb", "mcc"}) {
+    if (clay.contains(t) && std::string(t) != model) clay.ignore(t);
+  }
+
+  auto& g = s.grid;
+  g.column_half_width = s.cell.plane_strain.column_half_width;
+  g.cell_half_width = s.cell.plane_strain.cell_half_width;
+  g.height = s.cell.height;
+  g.column_length = s.cell.column_length;
+  if (const auto grid = clay.optional_table("grid")) {
+    g.zones_across = static_cast<std::int32_t>(grid->integer("zones_across", 20, IntegerRange::closed(1, 2000)));
+    g.across_ratio = grid->real("across_ratio", 1.1, RealRange::closed(0.5, 2.0));
+    g.zones_along_column =
+        static_cast<std::int32_t>(grid->integer("zones_along_column", 40, IntegerRange::closed(1, 4000)));
+    g.along_ratio = grid->real("along_ratio", 1.0, RealRange::closed(0.5, 2.0));
+    g.zones_below_tip = static_cast<std::int32_t>(grid->integer("zones_below_tip", 10, IntegerRange::closed(1, 4000)));
+    g.zones_under_column =
+        static_cast<std::int32_t>(grid->integer("zones_under_column", 4, IntegerRange::closed(1, 2000)));
+  }
+
+  const auto loading = root.table("loading");
+  s.loading.target_settlement = loading.real("target_settlement", RealRange::open(0.0, 0.5 * s.cell.height));
+  s.loading.footing_velocity = loading.real("footing_velocity", RealRange::open(0.0, 10.0));
+  s.loading.settle_cycles = loading.integer("settle_cycles", 2000, IntegerRange::closed(0, 100'000'000));
+
+  if (const auto c = root.optional_table("coupling")) {
+    s.coupling.time_step = c->real("time_step", 0.0, RealRange::non_negative());
+    s.coupling.time_step_safety = c->real("time_step_safety", 0.8, RealRange::open_closed(0.0, 1.0));
+    s.coupling.position_interval = c->integer("position_interval", 100, IntegerRange::closed(1, 1'000'000));
+    s.coupling.history_interval = c->integer("history_interval", 50, IntegerRange::closed(1, 1'000'000));
+    s.coupling.snapshot_settlements =
+        c->real_array("snapshot_settlements", {0.005, 0.01, 0.02, 0.03}, ArraySize::between(0, 1000),
+                      RealRange::positive());
+    s.coupling.checkpoint_interval = c->integer("checkpoint_interval", 0, IntegerRange::closed(0, 1'000'000'000));
+    s.coupling.use_node_stiffness = c->boolean("use_node_stiffness", true);
+  }
+  root.finish();
+  return s;
+}
+
+const char* default_unit_cell_scene_text() {
+  return R"(# Built-in default scene of fdm_server: a short stone-column unit cell (see
+# scenarios/stone_column_unit_cell.toml for the documented, full-size one).
+[cell]
+cell_radius = 0.15
+column_radius = 0.03
+height = 0.2
+column_length = 0.2
+
+[clay]
+model = "mohr_coulomb"
+density = 1700.0
+gravity = 0.0
+[clay.mohr_coulomb]
+young = 3.0e6
+poisson = 0.45
+cohesion = 15.0e3
+[clay.grid]
+zones_across = 8
+zones_along_column = 10
+
+[loading]
+target_settlement = 0.0005
+footing_velocity = 0.05
+settle_cycles = 20
+
+[coupling]
+snapshot_settlements = []
+)";
+}
+
+}  // namespace demfdm::fdm_coupled
