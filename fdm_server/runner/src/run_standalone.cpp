@@ -1,0 +1,197 @@
+#include "demfdm/fdm_server/run_standalone.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "demfdm/common/h5_file.hpp"
+#include "demfdm/common/history_writer.hpp"
+#include "demfdm/common/progress_bar.hpp"
+#include "demfdm/common/snapshot_group.hpp"
+#include "demfdm/common/stop_signal.hpp"
+#include "demfdm/common/version.hpp"
+#include "demfdm/common/xdmf_writer.hpp"
+#include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/checkpoint.hpp"
+#include "demfdm/fdm/measurement.hpp"
+#include "demfdm/fdm/solver.hpp"
+#include "demfdm/fdm_server/fdm_scene.hpp"
+
+namespace demfdm::fdm_server {
+
+namespace {
+
+using fdm::FdmModel;
+
+// Writes one snapshot group and returns its XDMF step.
+XdmfQuadGridStep write_snapshot(H5File& file, const FdmModel& m, std::uint64_t index) {
+  const std::string g = create_snapshot_group(file, index, m.time, static_cast<std::uint64_t>(m.cycle));
+  const std::size_t n = m.nodes.x.size();
+  const auto nz = static_cast<std::size_t>(m.grid.zone_count());
+  std::vector<double> pos(2 * n), disp(3 * n), vel(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pos[2 * i] = m.nodes.x[i];
+    pos[2 * i + 1] = m.nodes.y[i];
+    disp[3 * i] = m.nodes.ux[i];
+    disp[3 * i + 1] = m.nodes.uy[i];
+    disp[3 * i + 2] = 0.0;
+    vel[3 * i] = m.nodes.vx[i];
+    vel[3 * i + 1] = m.nodes.vy[i];
+    vel[3 * i + 2] = 0.0;
+  }
+  std::vector<double> sxx(nz), syy(nz), szz(nz), sxy(nz), exx(nz), eyy(nz), exy(nz);
+  for (std::size_t z = 0; z < nz; ++z) {
+    const auto s = fdm::zone_total_stress(m, static_cast<std::int32_t>(z));
+    sxx[z] = s.xx;
+    syy[z] = s.yy;
+    szz[z] = s.zz;
+    sxy[z] = s.xy;
+    const auto e = fdm::zone_strain(m, static_cast<std::int32_t>(z));
+    exx[z] = e.xx;
+    eyy[z] = e.yy;
+    exy[z] = e.xy;
+  }
+  file.write_dataset(g + "/node_position", pos, {n, 2});
+  file.write_dataset(g + "/displacement", disp, {n, 3});
+  file.write_dataset(g + "/velocity", vel, {n, 3});
+  XdmfQuadGridStep step;
+  step.time = m.time;
+  step.node_positions = xdmf_data_ref(file, g + "/node_position");
+  step.quads = xdmf_data_ref(file, "/grid/zones");
+  step.attributes.push_back({"displacement", XdmfAttributeType::kVector, XdmfCenter::kNode, xdmf_data_ref(file, g + "/displacement")});
+  step.attributes.push_back({"velocity", XdmfAttributeType::kVector, XdmfCenter::kNode, xdmf_data_ref(file, g + "/velocity")});
+  const std::pair<const char*, const std::vector<double>*> cell_fields[] = {
+      {"stress_xx", &sxx}, {"stress_yy", &syy}, {"stress_zz", &szz}, {"stress_xy", &sxy},
+      {"strain_xx", &exx}, {"strain_yy", &eyy}, {"strain_xy", &exy}, {"pore_pressure", &m.zones.pore_pressure}};
+  for (const auto& [name, values] : cell_fields) {
+    file.write_dataset(g + "/" + name, *values, {nz});
+    step.attributes.push_back({name, XdmfAttributeType::kScalar, XdmfCenter::kCell, xdmf_data_ref(file, g + "/" + name)});
+  }
+  file.write_dataset(g + "/plastic_state", m.zones.plastic, {nz});
+  step.attributes.push_back(
+      {"plastic_state", XdmfAttributeType::kScalar, XdmfCenter::kCell, xdmf_data_ref(file, g + "/plastic_state")});
+  file.flush();
+  return step;
+}
+
+}  // namespace
+
+void run_standalone(const StandaloneOptions& options) {
+  const ScenarioTable root = ScenarioTable::from_file(options.scene_path);
+  FdmScene scene = read_fdm_scene(root);
+  FdmModel& m = scene.model;
+
+  std::filesystem::create_directories(options.out_dir);
+  const std::string h5_name = "fdm.h5";
+  const std::string h5_path = (std::filesystem::path(options.out_dir) / h5_name).string();
+  H5File file = H5File::create(h5_path);
+  file.set_string_attribute("/", "scene_text", scene.text.substr(0, H5File::kMaxStringAttributeBytes));
+  file.set_string_attribute("/", "scene_path", options.scene_path);
+  file.set_string_attribute("/", "code_version", std::string(code_version()));
+  file.set_integer_attribute("/", "scene_hash", static_cast<std::int64_t>(scene.text_hash));
+  file.ensure_group("/grid");
+  {
+    const std::size_t n = m.nodes.x.size();
+    std::vector<double> pos(2 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      pos[2 * i] = m.grid.x[i];
+      pos[2 * i + 1] = m.grid.y[i];
+    }
+    file.write_dataset("/grid/nodes", pos, {n, 2});
+    file.write_dataset("/grid/zones", m.grid.zone_nodes, {static_cast<std::uint64_t>(m.grid.zone_count()), 4});
+    std::vector<std::uint8_t> model(m.zones.model.size());
+    for (std::size_t z = 0; z < model.size(); ++z) model[z] = static_cast<std::uint8_t>(m.zones.model[z]);
+    file.write_dataset("/grid/zone_model", model, {model.size()});
+  }
+  std::vector<std::string> columns = {"cycle", "time", "unbalanced_ratio", "max_displacement"};
+  for (const auto& b : scene.boundaries) {
+    columns.push_back("reaction_x:" + b.name);
+    columns.push_back("reaction_y:" + b.name);
+  }
+  HistoryWriter history(file, "/history", columns);
+  auto record = [&] {
+    std::vector<double> row = {static_cast<double>(m.cycle), m.time, fdm::unbalanced_force_ratio(m), 0.0};
+    for (std::size_t i = 0; i < m.nodes.ux.size(); ++i) row[3] = std::max(row[3], std::hypot(m.nodes.ux[i], m.nodes.uy[i]));
+    for (const auto& nodes : scene.boundary_nodes) {
+      double fx = 0.0, fy = 0.0;
+      fdm::support_force(m, nodes, fx, fy);
+      row.push_back(fx);
+      row.push_back(fy);
+    }
+    history.append(row);
+  };
+
+  std::vector<XdmfQuadGridStep> steps;
+  const std::string xdmf_path = (std::filesystem::path(options.out_dir) / "fdm.xdmf").string();
+  auto snapshot = [&] {
+    steps.push_back(write_snapshot(file, m, steps.size()));
+    write_text_file_atomically(xdmf_path, quad_grid_series_xdmf(h5_name, "fdm", steps));
+  };
+  snapshot();
+
+  std::uint64_t planned = 0;
+  for (const Stage& s : scene.stages) planned += static_cast<std::uint64_t>(s.cycles > 0 ? s.cycles : s.max_cycles);
+  install_stop_signal_handlers();
+  ProgressOptions progress_options;
+  progress_options.label = "fdm";
+  progress_options.quiet = options.quiet;
+  ProgressBar progress(planned, progress_options);
+  std::uint64_t done = 0;
+  bool stopped = false;
+  auto after_cycle = [&] {
+    ++done;
+    if (m.cycle % scene.output.history_interval == 0) record();
+    if (scene.output.snapshot_interval > 0 && m.cycle % scene.output.snapshot_interval == 0) snapshot();
+    if ((done & 63) == 0) progress.update(done);
+    if (stop_requested()) stopped = true;
+  };
+  for (const Stage& stage : scene.stages) {
+    if (stopped) break;
+    for (const VelocityChange& v : stage.velocities) {
+      std::size_t k = 0;
+      while (scene.boundaries[k].name != v.boundary) ++k;
+      fdm::prescribe_velocity(m, scene.boundary_nodes[k], v.components, v.vx, v.vy);
+    }
+    if (stage.cycles > 0) {
+      for (std::int64_t c = 0; c < stage.cycles && !stopped; ++c) {
+        fdm::step(m);
+        after_cycle();
+      }
+    } else {
+      bool converged = false;
+      for (std::int64_t c = 0; c < stage.max_cycles && !stopped; c += 10) {
+        for (int k = 0; k < 10; ++k) {
+          fdm::step(m);
+          after_cycle();
+        }
+        if (fdm::unbalanced_force_ratio(m) <= stage.solve_ratio) {
+          converged = true;
+          break;
+        }
+      }
+      if (!converged && !stopped) {
+        throw std::runtime_error("stage '" + stage.name + "' did not reach unbalanced force ratio " +
+                                 std::to_string(stage.solve_ratio) + " in " + std::to_string(stage.max_cycles) +
+                                 " cycles (now " + std::to_string(fdm::unbalanced_force_ratio(m)) + ")");
+      }
+    }
+  }
+  progress.finish();
+  record();
+  snapshot();
+  history.flush();
+  {
+    std::ofstream ckpt(std::filesystem::path(options.out_dir) / "fdm_checkpoint.bin", std::ios::binary);
+    fdm::write_checkpoint(m, ckpt);
+  }
+  file.set_integer_attribute("/", "final_cycle", m.cycle);
+  file.set_integer_attribute("/", "stopped_by_signal", stopped ? 1 : 0);
+  file.flush();
+  restore_default_signal_handlers();
+  if (stopped) std::fprintf(stderr, "fdm: stopped by signal at cycle %lld; state saved\n", static_cast<long long>(m.cycle));
+}
+
+}  // namespace demfdm::fdm_server
