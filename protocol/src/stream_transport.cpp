@@ -36,14 +36,14 @@ bool is_peer_gone(const error_code& ec) {
 
 long long to_ms(std::chrono::milliseconds d) { return static_cast<long long>(d.count()); }
 
-}  // namespace
-
 // What the completion handler of the one pending operation reports.
 struct Completion {
   bool done = false;
   error_code error;
   std::size_t bytes = 0;
 };
+
+}  // namespace
 
 struct StreamTransport::Impl {
   Impl(const TransportOptions& opts, std::string text) : options(opts), description(std::move(text)) {}
@@ -241,20 +241,20 @@ void StreamTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::
   if (header.payload_length == 0) return;
 
   c = s.read_exactly(frame.data() + kHeaderBytes, header.payload_length, deadline);
-  if (!ec) return;
-  if (ec == asio::error::operation_aborted) {
+  if (!c.error) return;
+  if (c.error == asio::error::operation_aborted) {
     s.fail_receive(ErrorCode::kTimeout,
                    fmt::format("{}: frame incomplete after {} ms ({} of {} payload bytes arrived)", s.description,
                                to_ms(timeout), c.bytes, header.payload_length),
                    header.cycle);
   }
-  if (is_peer_gone(ec)) {
+  if (is_peer_gone(c.error)) {
     s.fail_receive(ErrorCode::kTruncated,
                    fmt::format("{}: peer closed the connection after {} of {} payload bytes", s.description, c.bytes,
                                header.payload_length),
                    header.cycle);
   }
-  s.fail_receive(ErrorCode::kPeerClosed, fmt::format("{}: receiving failed: {}", s.description, ec.message()),
+  s.fail_receive(ErrorCode::kPeerClosed, fmt::format("{}: receiving failed: {}", s.description, c.error.message()),
                  header.cycle);
 }
 
