@@ -1,18 +1,27 @@
 #include "demfdm/dem/instability_error.hpp"
 
+#include <limits>
+
 #include <fmt/format.h>
 
 namespace demfdm::dem {
 
-InstabilityError::InstabilityError(std::uint64_t cycle, std::string entity, std::string quantity, double value,
+InstabilityError::InstabilityError(std::uint64_t cycle, std::string entity_kind,
+                                   std::optional<std::uint64_t> entity_index, std::string quantity, double value,
                                    double limit, const std::string& detail)
-    : std::runtime_error(fmt::format("instability at cycle {}: {} {} {:.6g} > {:.6g}{}", cycle, entity, quantity,
-                                     value, limit, detail.empty() ? "" : " (" + detail + ")")),
-      cycle_(cycle),
-      entity_(std::move(entity)),
-      quantity_(std::move(quantity)),
-      value_(value),
+    : demfdm::InstabilityError(cycle, std::move(entity_kind), entity_index, std::move(quantity), value,
+                               fmt::format("> {:.6g}{}", limit, detail.empty() ? "" : " (" + detail + ")")),
       limit_(limit) {}
+
+InstabilityError::InstabilityError(std::uint64_t cycle, std::string entity_kind,
+                                   std::optional<std::uint64_t> entity_index, std::string quantity, double value)
+    : demfdm::InstabilityError(cycle, std::move(entity_kind), entity_index, std::move(quantity), value,
+                               "is not finite"),
+      limit_(std::numeric_limits<double>::quiet_NaN()) {}
+
+std::string InstabilityError::entity() const {
+  return entity_index() ? fmt::format("{} {}", entity_kind(), *entity_index()) : entity_kind();
+}
 
 TimestepRefusedError::TimestepRefusedError(double requested, double critical)
     : std::runtime_error(fmt::format(

@@ -346,22 +346,19 @@ double Model::cycle(double requested_dt) {
       const double values[] = {balls_.x[i], balls_.y[i], balls_.vx[i], balls_.vy[i], balls_.omega[i]};
       const char* names[] = {"x", "y", "vx", "vy", "omega"};
       for (int q = 0; q < 5; ++q) {
-        if (!std::isfinite(values[q])) {
-          throw InstabilityError(cycle_, fmt::format("ball {}", balls_.id[i]), std::string(names[q]) + " is",
-                                 values[q], 0.0, "non-finite state");
-        }
+        if (!std::isfinite(values[q])) throw InstabilityError(cycle_, "ball", balls_.id[i], names[q], values[q]);
       }
     }
   }
   if (ball_worst > settings_.max_overlap_ratio || wall.worst_overlap_ratio > settings_.max_overlap_ratio) {
     if (ball_worst >= wall.worst_overlap_ratio) {
-      throw InstabilityError(cycle_, fmt::format("ball {}", balls_.id[worst_i]), "overlap ratio", ball_worst,
+      throw InstabilityError(cycle_, "ball", balls_.id[worst_i], "overlap ratio", ball_worst,
                              settings_.max_overlap_ratio, fmt::format("contact with ball {}", balls_.id[worst_j]));
     }
     const std::uint32_t f = wall.worst_second;
     const std::string feature = (f & 1u) ? fmt::format("wall node {}", f >> 1) : fmt::format("wall segment {}", f >> 1);
-    throw InstabilityError(cycle_, fmt::format("ball {}", balls_.id[wall.worst_first]), "overlap ratio",
-                           wall.worst_overlap_ratio, settings_.max_overlap_ratio, "contact with " + feature);
+    throw InstabilityError(cycle_, "ball", balls_.id[wall.worst_first], "overlap ratio", wall.worst_overlap_ratio,
+                           settings_.max_overlap_ratio, "contact with " + feature);
   }
   const double skin = list_.skin;
   const double ball_move = std::sqrt(motion.max_displacement_squared);
@@ -392,7 +389,7 @@ void Model::check_energy_growth() {
     const double limit = energy_reference_ + work_since +
                          settings_.energy_growth_tolerance * (energy_reference_ + std::fabs(work_since)) + 1e-300;
     if (mechanical > limit) {
-      throw InstabilityError(cycle_, "assembly", "kinetic + strain energy (J)", mechanical, limit,
+      throw InstabilityError(cycle_, "assembly", std::nullopt, "kinetic + strain energy (J)", mechanical, limit,
                              fmt::format("grew by more than the external work {:.6g} J since cycle {}", work_since,
                                          cycle_ - settings_.stability_check_interval));
     }

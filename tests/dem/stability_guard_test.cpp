@@ -92,7 +92,7 @@ TEST(StabilityGuard, NonFiniteStateIsDetected) {
   } catch (const InstabilityError& e) {
     // Within the cycle the NaN reaches the ball's contact partners too; the first non-finite ball is named.
     EXPECT_EQ(e.entity().rfind("ball ", 0), 0u) << e.what();
-    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is not finite"), std::string::npos) << e.what();
     EXPECT_EQ(e.cycle(), next_cycle);
   }
 }

@@ -1,26 +1,30 @@
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "demfdm/common/instability_error.hpp"
+
 namespace demfdm::dem {
 
-// Thrown when the run has become numerically meaningless. Carries where and what, so the runner can report it
-// and exit with the runtime-failure code.
-class InstabilityError : public std::runtime_error {
+// The DEM's instability: the project-wide demfdm::InstabilityError (runners map it to exit code 1) plus the
+// limit that was exceeded. what(): "instability at cycle 1234: ball 77 overlap ratio 0.142 > 0.1 (contact with
+// ball 80)".
+class InstabilityError : public demfdm::InstabilityError {
  public:
-  InstabilityError(std::uint64_t cycle, std::string entity, std::string quantity, double value, double limit,
-                   const std::string& detail);
-  std::uint64_t cycle() const { return cycle_; }
-  const std::string& entity() const { return entity_; }
-  const std::string& quantity() const { return quantity_; }
-  double value() const { return value_; }
+  // "<kind> <index> <quantity> <value> > <limit> (<detail>)"
+  InstabilityError(std::uint64_t cycle, std::string entity_kind, std::optional<std::uint64_t> entity_index,
+                   std::string quantity, double value, double limit, const std::string& detail);
+  // "<kind> <index> <quantity> <value> is not finite"
+  InstabilityError(std::uint64_t cycle, std::string entity_kind, std::optional<std::uint64_t> entity_index,
+                   std::string quantity, double value);
+  // "ball 77", "assembly"
+  std::string entity() const;
   double limit() const { return limit_; }
 
  private:
-  std::uint64_t cycle_;
-  std::string entity_, quantity_;
-  double value_, limit_;
+  double limit_;
 };
 
 // Thrown when a fixed time step exceeds the critical one and force_timestep is not set.
