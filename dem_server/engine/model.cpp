@@ -247,6 +247,7 @@ void Model::update_wall_velocities(double dt) {
         length += std::hypot(nd.x[walls_.node_b[s]] - nd.x[walls_.node_a[s]],
                              nd.y[walls_.node_b[s]] - nd.y[walls_.node_a[s]]);
       }
+      if (g.stress_length > 0.0) length = g.stress_length;
       const double area = length * settings_.thickness;
       double speed;
       if (stiffness > 0.0) {
@@ -278,6 +279,7 @@ void Model::measure_wall_groups() {
     g.force_y = fy;
     // The balls push the wall outwards, against the direction into the sample.
     g.normal_force = -(fx * g.servo_direction_x + fy * g.servo_direction_y);
+    if (g.stress_length > 0.0) length = g.stress_length;
     g.measured_stress = length > 0.0 ? g.normal_force / (length * settings_.thickness) : 0.0;
   }
 }

@@ -94,7 +94,7 @@ void group_io(IO& io, Group& g) {
   io.pod(g.motion);
   io.pod(g.velocity_x); io.pod(g.velocity_y); io.pod(g.angular_velocity); io.pod(g.centre_x); io.pod(g.centre_y);
   io.pod(g.servo_target_stress); io.pod(g.servo_direction_x); io.pod(g.servo_direction_y);
-  io.pod(g.servo_relaxation); io.pod(g.servo_max_speed);
+  io.pod(g.servo_relaxation); io.pod(g.servo_max_speed); io.pod(g.stress_length);
   io.pod(g.measured_stress); io.pod(g.normal_force); io.pod(g.force_x); io.pod(g.force_y);
 }
 

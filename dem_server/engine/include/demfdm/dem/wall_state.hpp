@@ -35,6 +35,8 @@ struct WallGroup {
   double servo_direction_x = 0.0, servo_direction_y = 0.0;  // unit vector pointing into the sample
   double servo_relaxation = 0.5;      // alpha
   double servo_max_speed = 1.0;       // |v| cap (m/s)
+  double stress_length = 0.0;         // length the normal force is spread over for measured_stress
+                                      // (0: the group's segment length; a biaxial test sets the sample size)
   // Measured after each cycle:
   double measured_stress = 0.0;       // normal force on the group / (length * thickness)
   double normal_force = 0.0;          // force the balls push with, along -servo_direction (N)

@@ -1,0 +1,167 @@
+#include "demfdm/dem/biaxial_test.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "demfdm/dem/assembly_generation.hpp"
+
+namespace demfdm::dem {
+
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+struct SampleBox {
+  double left, right, bottom, top;
+};
+
+SampleBox sample_box(const Model& model, const BiaxialWalls& w) {
+  const WallSystem& walls = model.walls();
+  const auto node_x = [&](std::size_t g) { return walls.nodes.x[walls.groups[g].nodes[0]]; };
+  const auto node_y = [&](std::size_t g) { return walls.nodes.y[walls.groups[g].nodes[0]]; };
+  return {node_x(w.left), node_x(w.right), node_y(w.bottom), node_y(w.top)};
+}
+
+void set_servo(WallGroup& g, double dx, double dy, double stress, double relaxation, double max_speed) {
+  g.motion = WallMotion::kServo;
+  g.servo_direction_x = dx;
+  g.servo_direction_y = dy;
+  g.servo_target_stress = stress;
+  g.servo_relaxation = relaxation;
+  g.servo_max_speed = max_speed;
+}
+
+// Servo walls spread their force over the current sample size, not their (longer) segment length.
+void update_stress_lengths(Model& model, const BiaxialWalls& w) {
+  const SampleBox box = sample_box(model, w);
+  auto& groups = model.walls().groups;
+  groups[w.left].stress_length = groups[w.right].stress_length = box.top - box.bottom;
+  groups[w.bottom].stress_length = groups[w.top].stress_length = box.right - box.left;
+}
+
+}  // namespace
+
+BiaxialPoint measure_biaxial_state(const Model& model, const BiaxialWalls& w, double width0, double height0) {
+  const SampleBox box = sample_box(model, w);
+  const auto& groups = model.walls().groups;
+  const double t = model.settings().thickness;
+  const double width = box.right - box.left, height = box.top - box.bottom;
+  BiaxialPoint p;
+  p.cycle = model.cycle_count();
+  p.time = model.time();
+  p.axial_strain = (height0 - height) / height0;
+  p.lateral_strain = (width0 - width) / width0;
+  p.volumetric_strain = 1.0 - (width * height) / (width0 * height0);
+  p.sigma_axial = 0.5 * (groups[w.top].normal_force + groups[w.bottom].normal_force) / (width * t);
+  p.sigma_lateral = 0.5 * (groups[w.left].normal_force + groups[w.right].normal_force) / (height * t);
+  const double sum = p.sigma_axial + p.sigma_lateral;
+  p.mobilised_friction_deg = sum > 0.0 ? std::asin(std::clamp((p.sigma_axial - p.sigma_lateral) / sum, -1.0, 1.0)) * kDegrees : 0.0;
+  return p;
+}
+
+BiaxialWalls prepare_biaxial_sample(Model& model, const BiaxialTest& spec, RandomStream& random) {
+  if (!model.balls().id.empty() || model.walls().segment_count() != 0) {
+    throw std::invalid_argument("biaxial test: the model must start without balls and walls");
+  }
+  if (!(spec.width > 0.0 && spec.height > 0.0 && spec.confining_stress > 0.0 && spec.axial_strain_rate > 0.0 &&
+        spec.max_axial_strain > 0.0 && spec.max_axial_strain < 0.5)) {
+    throw std::invalid_argument("biaxial test: need width, height, confining_stress, axial_strain_rate > 0 and "
+                                "0 < max_axial_strain < 0.5");
+  }
+  const double w = spec.width, h = spec.height;
+  // Four unconnected walls, longer than the sample so they still cover it as it deforms.
+  BiaxialWalls walls;
+  walls.bottom = model.add_wall("bottom", {-0.5 * w, 1.5 * w}, {0.0, 0.0}, {{0u, 1u}}, spec.wall_material);
+  walls.top = model.add_wall("top", {-0.5 * w, 1.5 * w}, {h, h}, {{0u, 1u}}, spec.wall_material);
+  walls.left = model.add_wall("left", {0.0, 0.0}, {-0.25 * h, 1.25 * h}, {{0u, 1u}}, spec.wall_material);
+  walls.right = model.add_wall("right", {w, w}, {-0.25 * h, 1.25 * h}, {{0u, 1u}}, spec.wall_material);
+
+  RadiusExpansion expansion;
+  expansion.polygon_x = {0.0, w, w, 0.0};
+  expansion.polygon_y = {0.0, 0.0, h, h};
+  expansion.gradation = spec.gradation;
+  expansion.porosity = spec.porosity;
+  expansion.material = spec.material;
+  generate_by_radius_expansion(model, expansion, random);
+
+  // Isotropic consolidation with four servo walls.
+  const double max_speed = 0.05 * largest_radius(spec.gradation) / model.critical_timestep();
+  auto& groups = model.walls().groups;
+  set_servo(groups[walls.bottom], 0.0, 1.0, spec.confining_stress, spec.servo_relaxation, max_speed);
+  set_servo(groups[walls.top], 0.0, -1.0, spec.confining_stress, spec.servo_relaxation, max_speed);
+  set_servo(groups[walls.left], 1.0, 0.0, spec.confining_stress, spec.servo_relaxation, max_speed);
+  set_servo(groups[walls.right], -1.0, 0.0, spec.confining_stress, spec.servo_relaxation, max_speed);
+  const SampleBox box = sample_box(model, walls);
+  for (std::uint64_t c = 0; c < spec.max_consolidation_cycles; ++c) {
+    update_stress_lengths(model, walls);
+    model.cycle();
+    if (c % 100 != 99) continue;
+    const BiaxialPoint p = measure_biaxial_state(model, walls, box.right - box.left, box.top - box.bottom);
+    const double tol = spec.consolidation_tolerance * spec.confining_stress;
+    if (std::fabs(p.sigma_axial - spec.confining_stress) < tol &&
+        std::fabs(p.sigma_lateral - spec.confining_stress) < tol && model.unbalanced_force_ratio() < 1e-2) {
+      break;
+    }
+  }
+  return walls;
+}
+
+BiaxialResult shear_biaxial_sample(Model& model, const BiaxialWalls& walls, const BiaxialTest& spec,
+                                   const std::function<bool(const Model&, const BiaxialPoint&)>& observer) {
+  BiaxialResult result;
+  SampleBox box = sample_box(model, walls);
+  const double width0 = box.right - box.left, height0 = box.top - box.bottom;
+  {
+    double solid = 0.0;
+    const BallState& b = model.balls();
+    for (std::size_t i = 0; i < b.size(); ++i) solid += std::numbers::pi * b.radius[i] * b.radius[i];
+    result.initial_porosity = 1.0 - solid / (width0 * height0);
+    result.ball_count = b.size();
+  }
+  auto& groups = model.walls().groups;
+  const double platen_speed = 0.5 * spec.axial_strain_rate * height0;
+  for (std::size_t g : {walls.top, walls.bottom}) {
+    groups[g].motion = WallMotion::kPrescribed;
+    groups[g].velocity_x = 0.0;
+    groups[g].angular_velocity = 0.0;
+  }
+  groups[walls.top].velocity_y = -platen_speed;
+  groups[walls.bottom].velocity_y = platen_speed;
+
+  double best = -1.0;
+  while (true) {
+    update_stress_lengths(model, walls);
+    model.cycle();
+    if (model.cycle_count() % spec.record_every != 0) continue;
+    const BiaxialPoint p = measure_biaxial_state(model, walls, width0, height0);
+    result.history.push_back(p);
+    if (p.mobilised_friction_deg > best) {
+      best = p.mobilised_friction_deg;
+      result.peak_friction_angle_deg = p.mobilised_friction_deg;
+      result.axial_strain_at_peak = p.axial_strain;
+    }
+    if (observer && !observer(model, p)) break;
+    if (p.axial_strain >= spec.max_axial_strain) break;
+  }
+  // Dilatancy: steepest dilation over secants spanning about 1/10 of the strain range.
+  const std::size_t n = result.history.size();
+  const std::size_t span = std::max<std::size_t>(2, n / 10);
+  double steepest = -1e300;
+  for (std::size_t k = 0; k + span < n; ++k) {
+    const BiaxialPoint& a = result.history[k];
+    const BiaxialPoint& b = result.history[k + span];
+    const double dv = b.volumetric_strain - a.volumetric_strain;
+    const double dgamma = (b.axial_strain - b.lateral_strain) - (a.axial_strain - a.lateral_strain);
+    if (dgamma <= 0.0) continue;
+    const double rate = std::clamp(-dv / dgamma, -1.0, 1.0);
+    if (rate > steepest) steepest = rate;
+  }
+  result.dilatancy_angle_deg = steepest > -1e299 ? std::asin(steepest) * kDegrees : 0.0;
+  return result;
+}
+
+}  // namespace demfdm::dem
