@@ -1,5 +1,11 @@
-// fdm_server: the FDM (continuum) side of demfdm. `fdm_server run SCENE.toml --out DIR` runs a standalone
-// scene; the coupled server mode (no subcommand) is added separately.
+// fdm_server: the FDM (continuum) side of demfdm.
+//   fdm_server [--listen ADDR | --connect ADDR] [--token-file F] [--io-timeout S] [--scene FILE] [--out DIR]
+//       serves the FDM side of a coupled unit-cell run (protocol/SPEC.md section 8)
+//   fdm_server run SCENE.toml --out DIR [--time-step S]
+//       a standalone FDM scene; for a unit-cell scene (one with [cell]) its clay alone, without the column:
+//       the untreated reference of the coupled run
+//   fdm_server validate SCENE.toml
+//       checks a unit-cell scene as the coupled mode reads it (exit 0, or 2 with the error)
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -7,24 +13,33 @@
 #include "demfdm/common/exit_codes.hpp"
 #include "demfdm/common/instability_error.hpp"
 #include "demfdm/common/scenario_error.hpp"
+#include "demfdm/fdm_coupled/coupled_server.hpp"
 #include "demfdm/fdm_server/run_standalone.hpp"
+#include "demfdm/protocol/server_command_line.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"demfdm FDM server: explicit Lagrangian plane-strain continuum"};
+  demfdm::protocol::ServerOptions server;
+  demfdm::protocol::add_server_options(app, server);
+
   demfdm::fdm_server::StandaloneOptions options;
-  CLI::App* run = app.add_subcommand("run", "run a standalone FDM scene");
+  double time_step = 1.0e-5;
+  CLI::App* run = app.add_subcommand("run", "run a standalone FDM scene (or the untreated cell of a unit-cell scene)");
   run->add_option("scene", options.scene_path, "scene file (TOML)")->required();
   run->add_option("--out", options.out_dir, "output directory")->required();
   run->add_flag("--quiet", options.quiet, "no progress display");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? demfdm::kExitSuccess : demfdm::kExitUsageError;
-  }
-  if (!run->parsed()) {
-    std::fputs(app.help().c_str(), stderr);
-    return demfdm::kExitUsageError;
+  run->add_option("--time-step", time_step, "unit-cell scene: time step per cycle, s (default 1e-5)")
+      ->check(CLI::PositiveNumber);
+  std::string validate_path;
+  CLI::App* validate = app.add_subcommand("validate", "check a unit-cell scene (exit 0 valid, 2 invalid)");
+  validate->add_option("scene", validate_path, "scene file (TOML)")->required();
+
+  if (auto code = demfdm::protocol::parse_command_line(app, argc, argv)) return *code;
+  if (validate->parsed()) return demfdm::fdm_coupled::validate_unit_cell_scene(validate_path);
+  if (!run->parsed()) return demfdm::fdm_coupled::serve_coupled(server);
+
+  if (demfdm::fdm_coupled::is_unit_cell_scene(options.scene_path)) {
+    return demfdm::fdm_coupled::run_untreated_cell(options.scene_path, options.out_dir, time_step, options.quiet);
   }
   try {
     demfdm::fdm_server::run_standalone(options);
@@ -34,8 +49,11 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "scenario error: %s: %s\n", options.scene_path.c_str(), e.what());
     return demfdm::kExitUsageError;
+  } catch (const demfdm::InstabilityError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return demfdm::kExitRuntimeFailure;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fdm_server: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", e.what());
     return demfdm::kExitRuntimeFailure;
   }
   return demfdm::kExitSuccess;

@@ -105,16 +105,17 @@ void CoupledFdmSide::on_interface_ack(const protocol::InterfaceAck& ack, std::ui
     }
     dt_ = scene_.coupling.time_step;
   } else {
-    dt_ = scene_.coupling.time_step_safety * limit;
+    dt_ = std::min(scene_.coupling.time_step_safety * limit, scene_.coupling.max_time_step);
   }
 }
 
 bool CoupledFdmSide::interrupted() const { return stop_requested(); }
 
 bool CoupledFdmSide::prepare_cycle(std::uint64_t cycle, protocol::CycleVelocities& out) {
-  if (settlement_ >= scene_.loading.target_settlement - 1e-15) return false;
+  const bool reached = settlement_ >= scene_.loading.target_settlement - 1e-15;
+  if (reached && held_cycles_++ >= scene_.loading.hold_cycles) return false;
   auto& m = cell_.model;
-  const bool load_now = static_cast<std::int64_t>(cycle) > scene_.loading.settle_cycles;
+  const bool load_now = !reached && static_cast<std::int64_t>(cycle) > scene_.loading.settle_cycles;
   const double v = load_now ? scene_.loading.footing_velocity : 0.0;
   if (v != footing_velocity_ || cycle == 1) {
     fdm::set_footing_velocity(m, cell_.mesh.top_nodes, -v);
@@ -224,8 +225,9 @@ void CoupledFdmSide::record(std::uint64_t cycle) {
   r.stress_clay = r.load_clay / ((B - b) * t);
   r.stress_column = b > 0.0 ? r.load_column / (b * t) : std::numeric_limits<double>::quiet_NaN();
   r.stress_total = (r.load_clay + r.load_column) / (B * t);
-  const bool sample = cycle % static_cast<std::uint64_t>(scene_.coupling.history_interval) == 0 ||
-                      settlement_ >= scene_.loading.target_settlement - 1e-15;
+  const bool sample = cycle % static_cast<std::uint64_t>(scene_.coupling.history_interval) == 0 || cycle <= 1 ||
+                      (settlement_ >= scene_.loading.target_settlement - 1e-15 &&
+                       held_cycles_ >= scene_.loading.hold_cycles);
   if (sample) {
     r.unbalanced_force_ratio = fdm::unbalanced_force_ratio(m);
     if (loading_) max_ratio_loading_ = std::max(max_ratio_loading_, r.unbalanced_force_ratio);
@@ -314,7 +316,9 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
 void CoupledFdmSide::finish(protocol::ShutdownReason reason) {
   if (finished_) return;
   finished_ = true;
-  const std::string completion = reason == protocol::ShutdownReason::kComplete ? "complete" : "interrupted";
+  const std::string completion = reason == protocol::ShutdownReason::kComplete      ? "complete"
+                                 : reason == protocol::ShutdownReason::kInterrupted ? "interrupted"
+                                                                                     : "failed";
   if (!side_nodes_.empty()) results_->interface_profile(snapshots_written_++, settlement_, cycles_, side_x(), side_y());
   results_->write_summary(summarize(completion));
   maybe_progress(cycles_, true);

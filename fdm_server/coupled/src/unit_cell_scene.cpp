@@ -94,10 +94,12 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
   s.loading.target_settlement = loading.real("target_settlement", RealRange::open(0.0, 0.5 * s.cell.height));
   s.loading.footing_velocity = loading.real("footing_velocity", RealRange::open(0.0, 10.0));
   s.loading.settle_cycles = loading.integer("settle_cycles", 2000, IntegerRange::closed(0, 100'000'000));
+  s.loading.hold_cycles = loading.integer("hold_cycles", 0, IntegerRange::closed(0, 100'000'000));
 
   if (const auto c = root.optional_table("coupling")) {
     s.coupling.time_step = c->real("time_step", 0.0, RealRange::non_negative());
     s.coupling.time_step_safety = c->real("time_step_safety", 0.8, RealRange::open_closed(0.0, 1.0));
+    s.coupling.max_time_step = c->real("max_time_step", 1.0e-4, RealRange::positive());
     s.coupling.position_interval = c->integer("position_interval", 100, IntegerRange::closed(1, 1'000'000));
     s.coupling.history_interval = c->integer("history_interval", 50, IntegerRange::closed(1, 1'000'000));
     s.coupling.snapshot_settlements =

@@ -75,6 +75,7 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   double footing_velocity_ = 0.0;  // current, m/s, positive downward
   double settlement_ = 0.0;
   bool loading_ = false;
+  std::int64_t held_cycles_ = 0;
   // Loads of the last DEM reply, applied in the next cycle.
   std::vector<std::int32_t> load_nodes_;
   std::vector<double> load_fx_, load_fy_;

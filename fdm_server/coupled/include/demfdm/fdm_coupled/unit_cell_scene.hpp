@@ -34,11 +34,13 @@ struct LoadingSettings {
   double target_settlement = 0.03;  // m
   double footing_velocity = 0.01;   // m/s (simulated time), downward
   std::int64_t settle_cycles = 2000;  // coupled cycles with the footing at rest before loading
+  std::int64_t hold_cycles = 0;       // cycles with the footing at rest after the target is reached
 };
 
 struct CouplingSettings {
   double time_step = 0.0;          // s; 0 = the DEM side's critical step times time_step_safety
   double time_step_safety = 0.8;
+  double max_time_step = 1.0e-4;          // s; caps the automatic step (a DEM side may report a huge one)
   std::int64_t position_interval = 100;   // send interface positions every this many cycles
   std::int64_t history_interval = 50;     // cycles between history rows
   std::vector<double> snapshot_settlements = {0.005, 0.01, 0.02, 0.03};  // m

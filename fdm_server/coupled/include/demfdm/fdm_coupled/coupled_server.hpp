@@ -1,0 +1,25 @@
+#pragma once
+#include <string>
+
+#include "demfdm/protocol/server_command_line.hpp"
+
+namespace demfdm::fdm_coupled {
+
+// fdm_server without a subcommand: serves the FDM side of a coupled unit-cell run (the scene from --scene,
+// or the built-in default scene), writing results.h5 and summary.json into --out. Returns the exit code
+// (0, 1, 2, 3 as everywhere).
+int serve_coupled(const protocol::ServerOptions& options);
+
+// `fdm_server validate SCENE`: reads the scene as the coupled mode would; 0 when valid, 2 with the
+// `scenario error:` line otherwise.
+int validate_unit_cell_scene(const std::string& path);
+
+// Runs the clay-only cell of a unit-cell scene (no column, same clay and loading) into `out_dir`:
+// the untreated reference of a coupled run. `time_step` s per cycle (the coupled run's, for a like-for-like
+// loading rate).
+int run_untreated_cell(const std::string& path, const std::string& out_dir, double time_step, bool quiet);
+
+// True when the file is a unit-cell scene (has a [cell] table), as opposed to a standalone FDM scene.
+bool is_unit_cell_scene(const std::string& path);
+
+}  // namespace demfdm::fdm_coupled

@@ -1,0 +1,122 @@
+#include "demfdm/fdm_coupled/coupled_server.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/common/instability_error.hpp"
+#include "demfdm/common/scenario_error.hpp"
+#include "demfdm/common/stop_signal.hpp"
+#include "demfdm/common/version.hpp"
+#include "demfdm/fdm_coupled/coupled_fdm_side.hpp"
+#include "demfdm/protocol/fdm_session.hpp"
+
+namespace demfdm::fdm_coupled {
+namespace {
+
+ScenarioTable load_scene(const std::string& path) {
+  if (path.empty()) return ScenarioTable::from_string(default_unit_cell_scene_text(), "built-in default scene");
+  return ScenarioTable::from_file(path);
+}
+
+void make_out_dir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw protocol::UsageError(fmt::format("cannot create output directory '{}': {}", dir, ec.message()));
+}
+
+}  // namespace
+
+int serve_coupled(const protocol::ServerOptions& options) {
+  // Read and check everything that can be wrong before connecting: a bad scene is exit 2, not a peer error.
+  std::optional<ScenarioTable> root;
+  std::optional<UnitCellScene> scene;
+  protocol::FdmSessionOptions session;
+  try {
+    root.emplace(load_scene(options.scene));
+    scene.emplace(read_unit_cell_scene(*root));
+    if (!scene->cell.has_column()) {
+      throw root->error("cell.column_length", "= 0: a coupled run needs a column (run the untreated cell with `fdm_server run`)");
+    }
+    session.token = protocol::read_token(options.token_file);
+    make_out_dir(options.out_dir);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitUsageError;
+  } catch (const protocol::UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsageError;
+  }
+  session.software = fmt::format("fdm_server ({})", code_version());
+  install_stop_signal_handlers();
+  std::unique_ptr<CoupledFdmSide> side;
+  try {
+    side = std::make_unique<CoupledFdmSide>(*scene, &*root, CoupledFdmSide::Options{options.out_dir, true});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitRuntimeFailure;
+  }
+  const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
+    protocol::drive_fdm_session(channel, *side, session);
+  });
+  if (code != kExitSuccess) {
+    // Keep what was computed: the history is flushed, and the summary says how the run ended.
+    try {
+      side->finish(protocol::ShutdownReason::kFailureElsewhere);
+    } catch (const std::exception&) {
+    }
+  }
+  return code;
+}
+
+int validate_unit_cell_scene(const std::string& path) {
+  try {
+    const auto root = ScenarioTable::from_file(path);
+    if (!root.contains("cell")) {
+      std::fprintf(stderr, "scenario error: %s: missing required key 'cell' (a coupled unit-cell scene)\n", path.c_str());
+      return kExitUsageError;
+    }
+    (void)read_unit_cell_scene(root);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitUsageError;
+  }
+  return kExitSuccess;
+}
+
+bool is_unit_cell_scene(const std::string& path) {
+  try {
+    return ScenarioTable::from_file(path).contains("cell");
+  } catch (const ScenarioError&) {
+    return false;
+  }
+}
+
+int run_untreated_cell(const std::string& path, const std::string& out_dir, double time_step, bool quiet) {
+  try {
+    auto root = load_scene(path);
+    UnitCellScene scene = read_unit_cell_scene(root);
+    scene.cell.column_length = 0.0;
+    scene.cell.plane_strain.column_half_width = 0.0;
+    scene.cell.area_ratio = 0.0;
+    scene.grid.column_half_width = 0.0;
+    make_out_dir(out_dir);
+    install_stop_signal_handlers();
+    CoupledFdmSide side(scene, &root, CoupledFdmSide::Options{out_dir, !quiet});
+    side.run_alone(time_step);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitUsageError;
+  } catch (const protocol::UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsageError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitRuntimeFailure;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace demfdm::fdm_coupled

@@ -1,0 +1,72 @@
+// Scenario layer: scenes/fdm_*.toml run through the standalone runner, and scene errors name the key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "demfdm/common/h5_file.hpp"
+#include "demfdm/common/scenario_error.hpp"
+#include "demfdm/common/scenario_table.hpp"
+#include "demfdm/fdm_server/fdm_scene.hpp"
+#include "demfdm/fdm_server/run_standalone.hpp"
+
+namespace demfdm::fdm_server {
+namespace {
+
+const std::string kScenes = DEMFDM_SCENARIO_DIR;
+
+std::string temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("demfdm_fdm_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+TEST(scenes, patch_scene_runs_and_writes_uniform_stress) {
+  const std::string out = temp_dir("patch");
+  run_standalone({kScenes + "/fdm_patch.toml", out, true});
+  H5File file = H5File::open_read_only(out + "/fdm.h5");
+  const auto sxx = file.read_real_dataset("/snapshots/000001/stress_xx");
+  const auto exx = file.read_real_dataset("/snapshots/000001/strain_xx");
+  // K = 20 MPa, G = 8 MPa, exx = 1e-3, eyy = -4e-4: sxx = (K + 4G/3) exx + (K - 2G/3) eyy = 24.8 kPa.
+  ASSERT_EQ(sxx.size(), 30u);
+  for (double s : sxx) EXPECT_NEAR(s, 24800.0, 1e-6 * 24800.0);
+  for (double e : exx) EXPECT_NEAR(e, 1e-3, 1e-9);
+  EXPECT_FALSE(file.read_string_attribute("/", "code_version").empty());
+  EXPECT_NE(file.read_string_attribute("/", "scene_text").find("Patch test"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out + "/fdm.xdmf"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/fdm_checkpoint.bin"));
+  std::filesystem::remove_all(out);
+}
+
+TEST(scenes, every_fdm_scene_parses) {
+  for (const char* name : {"fdm_patch", "fdm_lame", "fdm_prandtl", "fdm_salencon", "fdm_elastic_unit_cell",
+                           "fdm_mcc_undrained", "untreated_clay_unit_cell"}) {
+    EXPECT_NO_THROW(read_fdm_scene(ScenarioTable::from_file(kScenes + "/" + name + ".toml"))) << name;
+  }
+}
+
+TEST(scenes, errors_name_file_key_value_and_allowed) {
+  std::ifstream in(kScenes + "/fdm_patch.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto expect_error = [](const std::string& scene, const std::string& needle) {
+    try {
+      read_fdm_scene(ScenarioTable::from_string(scene, "bad.toml"));
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.toml"), std::string::npos) << e.what();
+    }
+  };
+  std::string unknown = text;
+  unknown.insert(unknown.find("shear_modulus"), "shear_modulis = 3.0\n");
+  expect_error(unknown, "shear_modulis");
+  std::string negative = text;
+  negative.replace(negative.find("bulk_modulus = 2.0e7"), 20, "bulk_modulus = -2.0e7");
+  expect_error(negative, "fdm.materials[0].bulk_modulus");
+  std::string off_grid = text;
+  off_grid.replace(off_grid.find("at = 2.0"), 8, "at = 2.5");
+  expect_error(off_grid, "fdm.boundaries[2].at");
+}
+
+}  // namespace
+}  // namespace demfdm::fdm_server
