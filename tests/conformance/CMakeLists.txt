@@ -21,3 +21,19 @@ add_test(NAME conformance.kit_catches_reversed_forces
 add_test(NAME conformance.kit_catches_wrong_role
   COMMAND protocol_conformance --role dem --check handshake --kit-io-timeout 5 --spawn "$<TARGET_FILE:mock_fdm>")
 set_tests_properties(conformance.kit_catches_reversed_forces conformance.kit_catches_wrong_role PROPERTIES WILL_FAIL TRUE TIMEOUT 60)
+
+# The real servers and the continuum stand-in, over both stream transports (each test its own output folder,
+# so parallel ctest runs do not share HDF5 files).
+foreach(transport tcp unix)
+  if(TARGET fdm_server)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/fdm_server_${transport})
+    demfdm_add_conformance_test(conformance.fdm_server.${transport} fdm ${transport} "$<TARGET_FILE:fdm_server> --out ${out}")
+  endif()
+  if(TARGET dem_server)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/dem_server_${transport})
+    demfdm_add_conformance_test(conformance.dem_server.${transport} dem ${transport} "$<TARGET_FILE:dem_server> --out ${out}")
+  endif()
+  if(TARGET continuum_column)
+    demfdm_add_conformance_test(conformance.continuum_column.${transport} dem ${transport} $<TARGET_FILE:continuum_column>)
+  endif()
+endforeach()

@@ -23,8 +23,9 @@ class MockDemHandler final : public DemSessionHandler {
     stiffness_ = (accepted & capability::kNodeStiffness) != 0;
     InterfaceAck ack;
     ack.particle_count = 0;
-    // Stable step of the stiffest node if it carried the FDM's unit mass: informative only for a mock.
-    ack.critical_time_step = 1.0;
+    // Springs have no mass: report a step typical of a gravel DEM, so an FDM side paces itself as it would
+    // against a real one.
+    ack.critical_time_step = 1.0e-5;
     return ack;
   }
   void run_cycle(const CycleVelocities& in, CycleForces& out) override {
