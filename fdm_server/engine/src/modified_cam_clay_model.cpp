@@ -70,6 +70,41 @@ ReturnState volumetric_state(double dgamma, double p_trial, double pc_n, double 
   return {x, p_trial * std::exp(-a * x), pc_n * std::exp(c * x)};
 }
 
+
+// Newton iteration on the return equations r1 = x - dgamma M^2 (2 p - p_c) = 0 and
+// r2 = (q^2 + M^2 p (p - p_c)) / p_c,n^2 = 0 with p = p_tr exp(-a x), p_c = p_c,n exp(c x),
+// q = q_tr / (1 + 6 G dgamma). Returns false when it does not converge to an admissible root.
+bool newton_return(double p_trial, double q_trial, double pc_n, double a, double c, double m2, double shear,
+                   ReturnState& state, double& y_out) {
+  double dgamma = 0.0;
+  double x = 0.0;
+  const double inv_scale = 1.0 / (pc_n * pc_n);
+  for (int k = 0; k < 30; ++k) {
+    const double p = p_trial * std::exp(-a * x);
+    const double pc = pc_n * std::exp(c * x);
+    const double denom = 1.0 + 6.0 * shear * dgamma;
+    const double q = q_trial / denom;
+    const double r1 = x - dgamma * m2 * (2.0 * p - pc);
+    const double r2 = (q * q + m2 * p * (p - pc)) * inv_scale;
+    if (std::abs(r1) <= 1e-15 * (1.0 + std::abs(x)) && std::abs(r2) <= 1e-14 * m2) {
+      if (!(dgamma >= 0.0)) return false;
+      state = {x, p, pc};
+      y_out = 6.0 * shear * dgamma;
+      return true;
+    }
+    const double j11 = -m2 * (2.0 * p - pc);                       // d r1 / d dgamma
+    const double j12 = 1.0 + dgamma * m2 * (2.0 * a * p + c * pc); // d r1 / d x
+    const double j21 = -12.0 * shear * q * q / denom * inv_scale;  // d r2 / d dgamma
+    const double j22 = m2 * (-a * p * (2.0 * p - pc) - c * p * pc) * inv_scale;  // d r2 / d x
+    const double det = j11 * j22 - j12 * j21;
+    if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
+    dgamma -= (r1 * j22 - j12 * r2) / det;
+    x -= (j11 * r2 - r1 * j21) / det;
+    if (!std::isfinite(dgamma) || !std::isfinite(x)) return false;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::uint8_t cam_clay_stress_increment(double& sxx, double& syy, double& szz, double& sxy, double& preconsolidation,
@@ -105,44 +140,50 @@ std::uint8_t cam_clay_stress_increment(double& sxx, double& syy, double& szz, do
   if (f_trial > 0.0 && p_trial > 0.0) {
     const double a = v / pr.kappa;
     const double c = v / (pr.lambda - pr.kappa);
-    // F(y) with y = 6 G dgamma: F(0) = f_trial > 0 and F -> -M^2 p^2 < 0 as y grows (q -> 0, p -> p_c / 2).
-    auto yield_at = [&](double y, ReturnState& state) {
-      state = volumetric_state(y / (6.0 * shear), p_trial, pc_n, a, c, m2);
-      const double q = q_trial / (1.0 + y);
-      return q * q + m2 * state.p * (state.p - state.pc);
-    };
+    // Newton on (dgamma, x = deps_v^p) for the two return equations, from the trial state; it converges in a
+    // few iterations for the increments of an explicit scheme. Should it fail (non-finite, dgamma < 0, no
+    // convergence), the bracketed solve below takes over.
+    double y = 0.0;
     ReturnState state;
-    double y_lo = 0.0;
-    double f_lo = f_trial;
-    double y_hi = 1e-6;
-    double f_hi = yield_at(y_hi, state);
-    for (int k = 0; k < 200 && f_hi > 0.0; ++k) {
-      y_lo = y_hi;
-      f_lo = f_hi;
-      y_hi *= 2.0;
-      f_hi = yield_at(y_hi, state);
-    }
-    // Illinois false position on the bracket [y_lo, y_hi].
-    const double tolerance = 1e-14 * m2 * pc_n * pc_n;
-    double y = y_hi;
-    int side = 0;
-    for (int k = 0; k < 200; ++k) {
-      y = (y_lo * f_hi - y_hi * f_lo) / (f_hi - f_lo);
-      const double f = yield_at(y, state);
-      if (std::abs(f) <= tolerance || y_hi - y_lo <= 1e-15 * y_hi) break;
-      if ((f > 0.0) == (f_lo > 0.0)) {
-        y_lo = y;
-        f_lo = f;
-        if (side == -1) f_hi *= 0.5;
-        side = -1;
-      } else {
-        y_hi = y;
-        f_hi = f;
-        if (side == 1) f_lo *= 0.5;
-        side = 1;
+    if (!newton_return(p_trial, q_trial, pc_n, a, c, m2, shear, state, y)) {
+      // F(y) with y = 6 G dgamma: F(0) = f_trial > 0 and F -> -M^2 p^2 < 0 as y grows (q -> 0, p -> p_c / 2).
+      auto yield_at = [&](double y_try, ReturnState& state_try) {
+        state_try = volumetric_state(y_try / (6.0 * shear), p_trial, pc_n, a, c, m2);
+        const double q = q_trial / (1.0 + y_try);
+        return q * q + m2 * state_try.p * (state_try.p - state_try.pc);
+      };
+      double y_lo = 0.0;
+      double f_lo = f_trial;
+      double y_hi = 1e-6;
+      double f_hi = yield_at(y_hi, state);
+      for (int k = 0; k < 200 && f_hi > 0.0; ++k) {
+        y_lo = y_hi;
+        f_lo = f_hi;
+        y_hi *= 2.0;
+        f_hi = yield_at(y_hi, state);
       }
+      // Illinois false position on the bracket [y_lo, y_hi].
+      const double tolerance = 1e-14 * m2 * pc_n * pc_n;
+      y = y_hi;
+      int side = 0;
+      for (int k = 0; k < 200; ++k) {
+        y = (y_lo * f_hi - y_hi * f_lo) / (f_hi - f_lo);
+        const double f = yield_at(y, state);
+        if (std::abs(f) <= tolerance || y_hi - y_lo <= 1e-15 * y_hi) break;
+        if ((f > 0.0) == (f_lo > 0.0)) {
+          y_lo = y;
+          f_lo = f;
+          if (side == -1) f_hi *= 0.5;
+          side = -1;
+        } else {
+          y_hi = y;
+          f_hi = f;
+          if (side == 1) f_lo *= 0.5;
+          side = 1;
+        }
+      }
+      yield_at(y, state);
     }
-    yield_at(y, state);
     p = state.p;
     preconsolidation = state.pc;
     scale = 1.0 / (1.0 + y);
