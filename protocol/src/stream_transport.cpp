@@ -57,7 +57,9 @@ struct StreamTransport::Impl {
   TransportOptions options;
   std::string description;
   HandlerMemory handler_memory;
-  std::array<std::byte, kHeaderBytes> header{};
+  // Bytes read past the end of the previous frame (its peer sent the next one right behind it), handed
+  // to the next receive_frame before the socket is read again.
+  std::vector<std::byte> leftover;
   // Once the byte stream has lost its framing, every later call repeats the first failure.
   std::optional<ProtocolError> receive_failure;
   std::optional<ProtocolError> send_failure;
@@ -115,14 +117,16 @@ struct StreamTransport::Impl {
     }
   }
 
-  // Reads exactly `size` bytes through the reactor: async_read_some, whose own speculative read takes what
-  // has arrived and otherwise parks the operation in epoll without re-arming it (async_wait would cost an
-  // epoll_ctl per frame). Used for the header, when the peer has usually not answered yet.
-  Completion read_through_reactor(std::byte* data, std::size_t size, Clock::time_point deadline) {
+  // Reads at least `at_least` and at most `capacity` bytes through the reactor: async_read_some, whose
+  // own speculative read takes what has arrived and otherwise parks the operation in epoll without
+  // re-arming it (async_wait would cost an epoll_ctl per frame). Used for the start of a frame, when the
+  // peer has usually not answered yet.
+  Completion read_through_reactor(std::byte* data, std::size_t at_least, std::size_t capacity,
+                                  Clock::time_point deadline) {
     Completion total;
-    while (total.bytes < size) {
+    while (total.bytes < at_least) {
       Completion c;
-      socket.async_read_some(asio::buffer(data + total.bytes, size - total.bytes),
+      socket.async_read_some(asio::buffer(data + total.bytes, capacity - total.bytes),
                              bind_handler_memory(handler_memory, [&c](const error_code& ec, std::size_t n) {
                                c.done = true;
                                c.error = ec;
@@ -208,50 +212,76 @@ void StreamTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::
   if (s.receive_failure) throw *s.receive_failure;
   const auto deadline = Clock::now() + timeout;
 
-  Completion c = s.read_through_reactor(s.header.data(), kHeaderBytes, deadline);
-  const error_code& ec = c.error;
-  const std::size_t got = c.bytes;
-  if (ec) {
-    if (ec == asio::error::operation_aborted) {
-      const auto message = fmt::format("{}: no complete frame within {} ms ({} of {} header bytes arrived)",
-                                       s.description, to_ms(timeout), got, kHeaderBytes);
-      if (got == 0) throw ProtocolError(ErrorCode::kTimeout, message);
-      s.fail_receive(ErrorCode::kTimeout, message);
+  // Frames of one coupling cycle keep their size, so the first read asks for as many bytes as the last
+  // frame had: header and payload then come in one system call. The buffer is not grown for that guess
+  // (a fresh buffer reads just the header), so nothing is allocated before the header is validated.
+  const std::size_t guess = std::clamp<std::size_t>(frame.size(), kHeaderBytes, kHeaderBytes + s.options.max_payload);
+  frame.resize(guess);
+  std::size_t have = std::min(s.leftover.size(), guess);
+  std::copy_n(s.leftover.begin(), have, frame.begin());
+  s.leftover.erase(s.leftover.begin(), s.leftover.begin() + static_cast<std::ptrdiff_t>(have));
+
+  if (have < kHeaderBytes) {
+    const Completion c = s.read_through_reactor(frame.data() + have, kHeaderBytes - have, guess - have, deadline);
+    have += c.bytes;
+    if (c.error) {
+      if (c.error == asio::error::operation_aborted) {
+        const auto message = fmt::format("{}: no complete frame within {} ms ({} of {} header bytes arrived)",
+                                         s.description, to_ms(timeout), have, kHeaderBytes);
+        if (have == 0) throw ProtocolError(ErrorCode::kTimeout, message);
+        s.fail_receive(ErrorCode::kTimeout, message);
+      }
+      if (is_peer_gone(c.error) && have == 0) {
+        s.fail_receive(ErrorCode::kPeerClosed, fmt::format("{}: peer closed the connection", s.description));
+      }
+      if (is_peer_gone(c.error)) {
+        s.fail_receive(ErrorCode::kTruncated,
+                       fmt::format("{}: peer closed the connection after {} of {} header bytes", s.description,
+                                   have, kHeaderBytes));
+      }
+      s.fail_receive(ErrorCode::kPeerClosed,
+                     fmt::format("{}: receiving failed: {}", s.description, c.error.message()));
     }
-    if (is_peer_gone(ec) && got == 0) {
-      s.fail_receive(ErrorCode::kPeerClosed, fmt::format("{}: peer closed the connection", s.description));
-    }
-    if (is_peer_gone(ec)) {
-      s.fail_receive(ErrorCode::kTruncated, fmt::format("{}: peer closed the connection after {} of {} header bytes",
-                                                        s.description, got, kHeaderBytes));
-    }
-    s.fail_receive(ErrorCode::kPeerClosed, fmt::format("{}: receiving failed: {}", s.description, ec.message()));
   }
 
   FrameHeader header;
   try {
-    header = decode_frame_header(s.header, s.options.max_payload);
+    header = decode_frame_header(std::span<const std::byte, kHeaderBytes>(frame.data(), kHeaderBytes),
+                                 s.options.max_payload);
   } catch (const ProtocolError& e) {
     s.fail_receive(e.code(), fmt::format("{}: {}", s.description, e.what()), e.cycle());
   }
 
+  const std::size_t total = kHeaderBytes + header.payload_length;
+  if (have > total) {
+    // The start of the next frame: keep it, in front of anything kept before.
+    s.leftover.insert(s.leftover.begin(), frame.begin() + static_cast<std::ptrdiff_t>(total),
+                      frame.begin() + static_cast<std::ptrdiff_t>(have));
+    have = total;
+  }
   // Only now, with the length validated, may the buffer grow.
-  frame.resize(kHeaderBytes + header.payload_length);
-  std::copy(s.header.begin(), s.header.end(), frame.begin());
-  if (header.payload_length == 0) return;
+  frame.resize(total);
+  if (have < total && !s.leftover.empty()) {
+    const std::size_t kept = std::min(s.leftover.size(), total - have);
+    std::copy_n(s.leftover.begin(), kept, frame.begin() + static_cast<std::ptrdiff_t>(have));
+    s.leftover.erase(s.leftover.begin(), s.leftover.begin() + static_cast<std::ptrdiff_t>(kept));
+    have += kept;
+  }
+  if (have == total) return;
 
-  c = s.read_exactly(frame.data() + kHeaderBytes, header.payload_length, deadline);
+  const Completion c = s.read_exactly(frame.data() + have, total - have, deadline);
+  const std::size_t payload_got = have - kHeaderBytes + c.bytes;
   if (!c.error) return;
   if (c.error == asio::error::operation_aborted) {
     s.fail_receive(ErrorCode::kTimeout,
                    fmt::format("{}: frame incomplete after {} ms ({} of {} payload bytes arrived)", s.description,
-                               to_ms(timeout), c.bytes, header.payload_length),
+                               to_ms(timeout), payload_got, header.payload_length),
                    header.cycle);
   }
   if (is_peer_gone(c.error)) {
     s.fail_receive(ErrorCode::kTruncated,
-                   fmt::format("{}: peer closed the connection after {} of {} payload bytes", s.description, c.bytes,
-                               header.payload_length),
+                   fmt::format("{}: peer closed the connection after {} of {} payload bytes", s.description,
+                               payload_got, header.payload_length),
                    header.cycle);
   }
   s.fail_receive(ErrorCode::kPeerClosed, fmt::format("{}: receiving failed: {}", s.description, c.error.message()),

@@ -113,6 +113,26 @@ TYPED_TEST(StreamContract, ReceiveReusesTheBufferOfTheLastFrame) {
   EXPECT_TRUE(received == make_frame(100, 3));
 }
 
+TYPED_TEST(StreamContract, BackToBackFramesAreSplitAtTheirBoundaries) {
+  auto pair = open_pair<TypeParam>();
+  // Sent in one write, so a read sized for one frame finds the next ones right behind it.
+  std::vector<std::vector<std::byte>> frames;
+  std::vector<std::byte> burst;
+  for (std::uint32_t i = 0; i < 12; ++i) {
+    frames.push_back(make_frame(i % 3 == 2 ? 40 : 100, i));
+    burst.insert(burst.end(), frames.back().begin(), frames.back().end());
+  }
+  std::vector<std::byte> received;
+  pair.connecting->send_frame(make_frame(100, 99));
+  pair.listening->receive_frame(received, 5s);  // the buffer now expects frames of 100
+  pair.connecting->send_frame(burst);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    pair.listening->receive_frame(received, 5s);
+    EXPECT_TRUE(received == frames[i]) << "frame " << i;
+  }
+  EXPECT_EQ(receive_error(*pair.listening, received, 50ms), ErrorCode::kTimeout);
+}
+
 TYPED_TEST(StreamContract, TimeoutFiresWhenThePeerIsSilentAndLeavesTheTransportUsable) {
   auto pair = open_pair<TypeParam>();
   std::vector<std::byte> received;

@@ -41,7 +41,9 @@ class Transport {
   //                 transport stays usable; otherwise receiving is over, as the stream lost its framing)
   //   kPeerClosed   the peer closed (or reset) the connection at a frame boundary
   //   kTruncated    the peer closed in the middle of a frame
-  //   kBadMagic, kMalformed, kFrameTooLarge  from decode_frame_header(); nothing after the header is read
+  //   kBadMagic, kMalformed, kFrameTooLarge  from decode_frame_header(), before the buffer grows for the
+  //                 payload and before the payload is waited for (a stream transport may already hold bytes up
+  //                 to the size of the previous frame: it asks for that many in its first read)
   // After any error but a clean timeout, further receive_frame calls throw again; send_frame still works
   // (so an ERROR frame can be sent).
   virtual void receive_frame(std::vector<std::byte>& frame, std::chrono::milliseconds timeout) = 0;
