@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   run->add_option("scene", options.scene_path, "scene file (TOML)")->required();
   run->add_option("--out", options.out_dir, "output directory")->required();
   run->add_flag("--quiet", options.quiet, "no progress display");
+  run->add_option("--restart", options.restart_path, "continue from a restart file (DIR/fdm_checkpoint.bin) of this scene");
+  run->add_option("--stop-at-cycle", options.stop_at_cycle, "stop after this cycle, leaving a restart file");
   run->add_option("--time-step", time_step, "unit-cell scene: time step per cycle, s (default 1e-5)")
       ->check(CLI::PositiveNumber);
   std::string validate_path;

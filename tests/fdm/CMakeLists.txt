@@ -5,3 +5,48 @@ target_link_libraries(fdm_tests PRIVATE demfdm_fdm demfdm_fdm_runner GTest::gtes
 target_compile_definitions(fdm_tests PRIVATE DEMFDM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 include(GoogleTest)
 gtest_discover_tests(fdm_tests TEST_PREFIX "fdm." DISCOVERY_TIMEOUT 60)
+
+# Command-line contract of `fdm_server run`: exit 2 for a bad scene, 1 for an instability, 0 for a good run.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unstable_scene.toml
+"# A footing driven 0.05 m per cycle into 0.1 m zones: more than a quarter zone per cycle is an instability.
+[fdm]
+strain_mode = \"large\"
+[fdm.grid]
+kind = \"rectangular\"
+[[fdm.grid.x_blocks]]
+start = 0.0
+end = 1.0
+zones = 10
+[[fdm.grid.y_blocks]]
+start = 0.0
+end = 1.0
+zones = 10
+[[fdm.materials]]
+model = \"elastic\"
+density = 2000.0
+bulk_modulus = 1.0e7
+shear_modulus = 5.0e6
+[[fdm.boundaries]]
+name = \"base\"
+on = \"y\"
+at = 0.0
+fix = \"both\"
+[[fdm.boundaries]]
+name = \"footing\"
+on = \"y\"
+at = 1.0
+[[fdm.stages]]
+name = \"crush\"
+cycles = 100
+[[fdm.stages.velocities]]
+boundary = \"footing\"
+vy = -0.05
+")
+add_test(NAME fdm.cli.missing_scene_exits_2
+         COMMAND sh -c "\"$1\" run does_not_exist.toml --out \"$2\" 2>/dev/null; test $? -eq 2" sh
+                 $<TARGET_FILE:fdm_server> ${CMAKE_CURRENT_BINARY_DIR}/cli_out_missing)
+add_test(NAME fdm.cli.instability_exits_1
+         COMMAND sh -c "\"$1\" run \"$2\" --out \"$3\" --quiet 2>\"$3.err\"; test $? -eq 1 && grep -q 'instability at cycle' \"$3.err\"" sh
+                 $<TARGET_FILE:fdm_server> ${CMAKE_CURRENT_BINARY_DIR}/unstable_scene.toml ${CMAKE_CURRENT_BINARY_DIR}/cli_out_unstable)
+add_test(NAME fdm.cli.patch_scene_exits_0
+         COMMAND $<TARGET_FILE:fdm_server> run ${PROJECT_SOURCE_DIR}/scenarios/fdm_patch.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_out_patch --quiet)

@@ -62,10 +62,10 @@ TEST(instability, non_finite_stress_is_reported_with_cycle_node_and_quantity) {
     step(m);
     FAIL() << "no exception";
   } catch (const InstabilityError& e) {
-    EXPECT_EQ(e.cycle(), 3u);
+    EXPECT_EQ(e.cycle(), 4u);  // the fourth cycle is the one that failed
     EXPECT_EQ(e.entity_kind(), "node");
     EXPECT_EQ(e.quantity(), "velocity");
-    EXPECT_NE(std::string(e.what()).find("instability at cycle 3: node"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("instability at cycle 4: node"), std::string::npos) << e.what();
   }
 }
 

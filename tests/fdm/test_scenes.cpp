@@ -1,10 +1,12 @@
 // Scenario layer: scenes/fdm_*.toml run through the standalone runner, and scene errors name the key.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "demfdm/common/h5_file.hpp"
+#include "demfdm/fdm/checkpoint.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/scenario_table.hpp"
 #include "demfdm/fdm_server/fdm_scene.hpp"
@@ -15,6 +17,17 @@ namespace {
 
 const std::string kScenes = DEMFDM_SCENARIO_DIR;
 
+StandaloneOptions run_options(const std::string& scene, const std::string& out, const std::string& restart = "",
+                              std::int64_t stop_at_cycle = -1) {
+  StandaloneOptions o;
+  o.scene_path = scene;
+  o.out_dir = out;
+  o.quiet = true;
+  o.restart_path = restart;
+  o.stop_at_cycle = stop_at_cycle;
+  return o;
+}
+
 std::string temp_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("demfdm_fdm_test_" + name);
   std::filesystem::remove_all(dir);
@@ -23,7 +36,7 @@ std::string temp_dir(const std::string& name) {
 
 TEST(scenes, patch_scene_runs_and_writes_uniform_stress) {
   const std::string out = temp_dir("patch");
-  run_standalone({kScenes + "/fdm_patch.toml", out, true});
+  run_standalone(run_options(kScenes + "/fdm_patch.toml", out));
   H5File file = H5File::open_read_only(out + "/fdm.h5");
   const auto sxx = file.read_real_dataset("/snapshots/000001/stress_xx");
   const auto exx = file.read_real_dataset("/snapshots/000001/strain_xx");
@@ -36,6 +49,41 @@ TEST(scenes, patch_scene_runs_and_writes_uniform_stress) {
   EXPECT_TRUE(std::filesystem::exists(out + "/fdm.xdmf"));
   EXPECT_TRUE(std::filesystem::exists(out + "/fdm_checkpoint.bin"));
   std::filesystem::remove_all(out);
+}
+
+// Reads the model part of a runner restart file (after its 16-byte magic and run position).
+fdm::FdmModel model_of_restart_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(16 + 32);
+  return fdm::read_checkpoint(in);
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+TEST(scenes, stopped_and_restarted_run_matches_uninterrupted_run_bitwise) {
+  const std::string scene = kScenes + "/fdm_elastic_unit_cell.toml";
+  const std::string full = temp_dir("full"), first = temp_dir("first"), second = temp_dir("second");
+  run_standalone(run_options(scene, full));
+  // Stop inside the second (solve) stage, at a cycle that is not a ratio-check cycle of the stage.
+  run_standalone(run_options(scene, first, "", 437));
+  run_standalone(run_options(scene, second, first + "/fdm_checkpoint.bin"));
+  const fdm::FdmModel a = model_of_restart_file(full + "/fdm_checkpoint.bin");
+  const fdm::FdmModel b = model_of_restart_file(second + "/fdm_checkpoint.bin");
+  const fdm::FdmModel stopped = model_of_restart_file(first + "/fdm_checkpoint.bin");
+  EXPECT_EQ(stopped.cycle, 437);
+  EXPECT_EQ(a.cycle, b.cycle);
+  EXPECT_GT(a.cycle, 437);
+  EXPECT_TRUE(same_bits(a.nodes.ux, b.nodes.ux));
+  EXPECT_TRUE(same_bits(a.nodes.vy, b.nodes.vy));
+  EXPECT_TRUE(same_bits(a.zones.syy, b.zones.syy));
+  EXPECT_TRUE(same_bits(a.zones.sxy, b.zones.sxy));
+  // A restart file of another scene is refused as a usage error.
+  EXPECT_THROW(run_standalone(run_options(kScenes + "/fdm_patch.toml", temp_dir("other"), first + "/fdm_checkpoint.bin")),
+               ScenarioError);
+  for (const auto& d : {full, first, second, temp_dir("other")}) std::filesystem::remove_all(d);
 }
 
 TEST(scenes, every_fdm_scene_parses) {

@@ -98,7 +98,8 @@ void stiffness_row_sums(const FdmModel& m, std::vector<double>& row_sum, std::ve
 }
 
 [[noreturn]] void throw_inverted(const FdmModel& m, std::int32_t z, double twice_area) {
-  throw InstabilityError(static_cast<std::uint64_t>(m.cycle), "zone", static_cast<std::uint64_t>(z), "area",
+  // Reported cycles are 1-based: the cycle in progress (m.cycle counts completed cycles).
+  throw InstabilityError(static_cast<std::uint64_t>(m.cycle + 1), "zone", static_cast<std::uint64_t>(z), "area",
                          0.5 * twice_area, "<=", 0.0);
 }
 
@@ -302,18 +303,18 @@ double node_pass(FdmModel& m, double dt) {
   for (std::size_t i = 0; i < count; ++i) {
     for (const double v : {m.nodes.vx[i], m.nodes.vy[i]}) {
       if (!std::isfinite(v)) {
-        throw InstabilityError(static_cast<std::uint64_t>(m.cycle), "node", i, "velocity", v, "is not finite");
+        throw InstabilityError(static_cast<std::uint64_t>(m.cycle + 1), "node", i, "velocity", v, "is not finite");
       }
     }
   }
   for (std::size_t i = 0; i < count; ++i) {
     const double step_length = std::max(std::abs(m.nodes.vx[i]), std::abs(m.nodes.vy[i])) * dt;
     if (step_length > m.motion_limit) {
-      throw InstabilityError(static_cast<std::uint64_t>(m.cycle), "node", i, "displacement per cycle", step_length,
+      throw InstabilityError(static_cast<std::uint64_t>(m.cycle + 1), "node", i, "displacement per cycle", step_length,
                              ">", m.motion_limit);
     }
   }
-  throw InstabilityError(static_cast<std::uint64_t>(m.cycle), "grid", std::nullopt, "velocity", NAN, "is not finite");
+  throw InstabilityError(static_cast<std::uint64_t>(m.cycle + 1), "grid", std::nullopt, "velocity", NAN, "is not finite");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "demfdm/common/h5_file.hpp"
 #include "demfdm/common/history_writer.hpp"
 #include "demfdm/common/progress_bar.hpp"
+#include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/snapshot_group.hpp"
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/common/version.hpp"
@@ -77,12 +78,59 @@ XdmfQuadGridStep write_snapshot(H5File& file, const FdmModel& m, std::uint64_t i
   return step;
 }
 
+constexpr char kRunMagic[16] = "demfdm-fdm-run1";
+
+// Where a run is in its stage plan, stored ahead of the model in the restart file.
+struct RunPosition {
+  std::uint64_t scene_hash = 0;
+  std::uint64_t stage = 0;              // index of the stage in progress
+  std::int64_t cycles_in_stage = 0;     // cycles of that stage already done
+  std::uint64_t stage_started = 0;      // 1 once the stage's velocity changes were applied
+};
+
+void write_restart(const std::string& path, const RunPosition& position, const FdmModel& m) {
+  const std::string temporary = path + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(kRunMagic, sizeof(kRunMagic));
+    out.write(reinterpret_cast<const char*>(&position), sizeof(position));
+    fdm::write_checkpoint(m, out);
+    if (!out) throw std::runtime_error("cannot write restart file " + temporary);
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+RunPosition read_restart(const std::string& path, FdmModel& m) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError("restart file " + path + " cannot be opened");
+  char magic[sizeof(kRunMagic)] = {};
+  in.read(magic, sizeof(magic));
+  RunPosition position;
+  in.read(reinterpret_cast<char*>(&position), sizeof(position));
+  if (!in || std::string(magic, sizeof(magic)) != std::string(kRunMagic, sizeof(kRunMagic))) {
+    throw ScenarioError("restart file " + path + " is not an fdm_server restart file");
+  }
+  m = fdm::read_checkpoint(in);
+  return position;
+}
+
 }  // namespace
 
 void run_standalone(const StandaloneOptions& options) {
   const ScenarioTable root = ScenarioTable::from_file(options.scene_path);
   FdmScene scene = read_fdm_scene(root);
   FdmModel& m = scene.model;
+  RunPosition position;
+  position.scene_hash = scene.text_hash;
+  if (!options.restart_path.empty()) {
+    position = read_restart(options.restart_path, m);
+    if (position.scene_hash != scene.text_hash) {
+      throw ScenarioError(options.restart_path + ": restart file was written for another scene (hash " +
+                          std::to_string(position.scene_hash) + ", " + options.scene_path + " has " +
+                          std::to_string(scene.text_hash) + "); restart with the scene that wrote it");
+    }
+    if (position.stage >= scene.stages.size()) throw ScenarioError(options.restart_path + ": run already finished");
+  }
 
   std::filesystem::create_directories(options.out_dir);
   const std::string h5_name = "fdm.h5";
@@ -143,50 +191,54 @@ void run_standalone(const StandaloneOptions& options) {
   bool stopped = false;
   auto after_cycle = [&] {
     ++done;
+    ++position.cycles_in_stage;
     if (m.cycle % scene.output.history_interval == 0) record();
     if (scene.output.snapshot_interval > 0 && m.cycle % scene.output.snapshot_interval == 0) snapshot();
     if ((done & 63) == 0) progress.update(done);
-    if (stop_requested()) stopped = true;
+    if (stop_requested() || m.cycle == options.stop_at_cycle) stopped = true;
   };
-  for (const Stage& stage : scene.stages) {
-    if (stopped) break;
-    for (const VelocityChange& v : stage.velocities) {
-      std::size_t k = 0;
-      while (scene.boundaries[k].name != v.boundary) ++k;
-      fdm::prescribe_velocity(m, scene.boundary_nodes[k], v.components, v.vx, v.vy);
+  for (; position.stage < scene.stages.size() && !stopped; ++position.stage) {
+    const Stage& stage = scene.stages[position.stage];
+    if (!position.stage_started) {
+      for (const VelocityChange& v : stage.velocities) {
+        std::size_t k = 0;
+        while (scene.boundaries[k].name != v.boundary) ++k;
+        fdm::prescribe_velocity(m, scene.boundary_nodes[k], v.components, v.vx, v.vy);
+      }
+      position.stage_started = 1;
+      position.cycles_in_stage = 0;
     }
     if (stage.cycles > 0) {
-      for (std::int64_t c = 0; c < stage.cycles && !stopped; ++c) {
+      while (position.cycles_in_stage < stage.cycles && !stopped) {
         fdm::step(m);
         after_cycle();
       }
+      if (stopped && position.cycles_in_stage < stage.cycles) break;
     } else {
+      // The ratio is checked every 10 cycles of the stage (counted from its start, also across a restart).
       bool converged = false;
-      for (std::int64_t c = 0; c < stage.max_cycles && !stopped; c += 10) {
-        for (int k = 0; k < 10; ++k) {
-          fdm::step(m);
-          after_cycle();
-        }
-        if (fdm::unbalanced_force_ratio(m) <= stage.solve_ratio) {
+      while (position.cycles_in_stage < stage.max_cycles && !stopped) {
+        fdm::step(m);
+        after_cycle();
+        if (position.cycles_in_stage % 10 == 0 && fdm::unbalanced_force_ratio(m) <= stage.solve_ratio) {
           converged = true;
           break;
         }
       }
-      if (!converged && !stopped) {
+      if (!converged && stopped) break;
+      if (!converged) {
         throw std::runtime_error("stage '" + stage.name + "' did not reach unbalanced force ratio " +
                                  std::to_string(stage.solve_ratio) + " in " + std::to_string(stage.max_cycles) +
                                  " cycles (now " + std::to_string(fdm::unbalanced_force_ratio(m)) + ")");
       }
     }
+    position.stage_started = 0;
   }
   progress.finish();
   record();
   snapshot();
   history.flush();
-  {
-    std::ofstream ckpt(std::filesystem::path(options.out_dir) / "fdm_checkpoint.bin", std::ios::binary);
-    fdm::write_checkpoint(m, ckpt);
-  }
+  write_restart((std::filesystem::path(options.out_dir) / "fdm_checkpoint.bin").string(), position, m);
   file.set_integer_attribute("/", "final_cycle", m.cycle);
   file.set_integer_attribute("/", "stopped_by_signal", stopped ? 1 : 0);
   file.flush();
