@@ -52,10 +52,11 @@ class ContinuumColumn final : public DemSessionHandler {
  public:
   explicit ContinuumColumn(ColumnMaterial mat) : mat_(mat) {}
 
-  std::uint64_t supported_capabilities() const override { return capability::kSnapshot; }
+  std::uint64_t supported_capabilities() const override { return capability::kSnapshot | capability::kNodeStiffness; }
 
-  InterfaceAck define_interface(const InterfaceDefinition& d, std::uint64_t) override {
+  InterfaceAck define_interface(const InterfaceDefinition& d, std::uint64_t accepted) override {
     def_ = d;
+    send_stiffness_ = (accepted & capability::kNodeStiffness) != 0;
     const std::size_t n = d.node_count();
     bonded_.assign(n, false);
     std::vector<double> side_y, base_x;
@@ -101,7 +102,12 @@ class ContinuumColumn final : public DemSessionHandler {
       if (g >= 0) is_bonded[g] = 1;
     }
     for (std::int32_t g = 0; g < grid_.node_count(); ++g) {
-      if (is_bonded[g]) continue;
+      if (is_bonded[g]) {
+        // The side's top node also lies under the plate: its vertical reaction is the plate's (the column's
+        // share of the footing load), its horizontal one the side's.
+        if (std::abs(grid_.y[g] - ys.back()) <= tol) plate_corner_ = g;
+        continue;
+      }
       if (std::abs(grid_.y[g] - ys.back()) <= tol) top_.push_back(g);
       if (std::abs(grid_.x[g]) <= tol) axis_.push_back(g);
       if (std::abs(grid_.y[g] - ys.front()) <= tol && !base_x.empty()) continue;
@@ -116,14 +122,40 @@ class ContinuumColumn final : public DemSessionHandler {
     }
     fdm::prescribe_velocity(model_, bonded_nodes, fdm::fixity::both, 0.0, 0.0);
 
-    // How many bonded segments meet at each node (their reactions are shared among them).
-    share_.assign(n, 0);
+    // Each force component of a bonded node goes to the segments it is normal to (its normal part is what
+    // the FDM side's force-and-moment split gives back exactly): x to the vertical segments meeting at the
+    // node, y to the horizontal ones; the plate and the rigid base take the vertical reaction of their
+    // corners. A node without a segment of the right orientation shares the component among all its segments.
+    vertical_.assign(d.segment_count(), false);
+    for (std::size_t j = 0; j < d.segment_count(); ++j) {
+      const double dx = d.node_x[d.segment_b[j]] - d.node_x[d.segment_a[j]];
+      const double dy = d.node_y[d.segment_b[j]] - d.node_y[d.segment_a[j]];
+      vertical_[j] = std::abs(dy) > std::abs(dx);
+    }
+    std::vector<int> vertical_count(n, 0), horizontal_count(n, 0), all_count(n, 0);
+    bool has_column_base = false;
     for (std::size_t j = 0; j < d.segment_count(); ++j) {
       const auto k = d.segment_boundary[j];
-      if (k == BoundaryKind::kColumnSide || k == BoundaryKind::kColumnBase) {
-        ++share_[d.segment_a[j]];
-        ++share_[d.segment_b[j]];
+      has_column_base = has_column_base || k == BoundaryKind::kColumnBase;
+      if (k != BoundaryKind::kColumnSide && k != BoundaryKind::kColumnBase) continue;
+      for (auto p : {d.segment_a[j], d.segment_b[j]}) {
+        ++all_count[p];
+        ++(vertical_[j] ? vertical_count[p] : horizontal_count[p]);
       }
+    }
+    for (std::size_t p = 0; p < n; ++p) {
+      const auto g = grid_node_[p];
+      if (g >= 0 && !has_column_base && std::abs(grid_.y[g] - ys.front()) <= tol) base_corner_ = g;
+    }
+    share_x_.assign(n, 0.0);
+    share_y_.assign(n, 0.0);
+    only_vertical_x_.assign(n, false);
+    only_horizontal_y_.assign(n, false);
+    for (std::size_t p = 0; p < n; ++p) {
+      only_vertical_x_[p] = vertical_count[p] > 0;
+      only_horizontal_y_[p] = horizontal_count[p] > 0;
+      share_x_[p] = 1.0 / std::max(1, only_vertical_x_[p] ? vertical_count[p] : all_count[p]);
+      share_y_[p] = 1.0 / std::max(1, only_horizontal_y_[p] ? horizontal_count[p] : all_count[p]);
     }
     InterfaceAck ack;
     ack.particle_count = 0;
@@ -158,8 +190,17 @@ class ContinuumColumn final : public DemSessionHandler {
     out.fx.assign(s, 0.0);
     out.fy.assign(s, 0.0);
     out.moment.assign(s, 0.0);
-    out.has_stiffness = false;
-    out.node_stiffness.clear();
+    // The column's stiffness at each bonded node, for the FDM side's mass scaling (as Itasca's coupling passes
+    // the contact stiffness): the mass-scaling stiffness S = 4 m / dt^2 of the column's own node.
+    out.has_stiffness = send_stiffness_;
+    out.node_stiffness.assign(send_stiffness_ ? d.node_count() : 0, 0.0);
+    if (send_stiffness_) {
+      const double dt = in.time_step;
+      for (std::size_t p = 0; p < d.node_count(); ++p) {
+        const auto g = grid_node_[p];
+        if (g >= 0) out.node_stiffness[p] = d.thickness * 4.0 * model_.nodes.mass[g] / (dt * dt);
+      }
+    }
     out.summary = {};
     const auto& nd = model_.nodes;
     const double t = d.thickness;  // the FDM grid is per metre; loads are over the thickness
@@ -169,9 +210,17 @@ class ContinuumColumn final : public DemSessionHandler {
       const double xm = 0.5 * (xa + xb), ym = 0.5 * (ya + yb);
       const auto k = d.segment_boundary[j];
       if (k == BoundaryKind::kColumnSide || k == BoundaryKind::kColumnBase) {
-        const auto ga = grid_node_[a], gb = grid_node_[b];
-        const double gax = t * nd.fx[ga] / share_[a], gay = t * nd.fy[ga] / share_[a];
-        const double gbx = t * nd.fx[gb] / share_[b], gby = t * nd.fy[gb] / share_[b];
+        auto part_x = [&](std::uint32_t p) {
+          const bool take = vertical_[j] || !only_vertical_x_[p];
+          return take ? t * nd.fx[grid_node_[p]] * share_x_[p] : 0.0;
+        };
+        auto part_y = [&](std::uint32_t p) {
+          const auto g = grid_node_[p];
+          if (g == plate_corner_ || g == base_corner_) return 0.0;
+          const bool take = !vertical_[j] || !only_horizontal_y_[p];
+          return take ? t * nd.fy[g] * share_y_[p] : 0.0;
+        };
+        const double gax = part_x(a), gbx = part_x(b), gay = part_y(a), gby = part_y(b);
         out.fx[j] = gax + gbx;
         out.fy[j] = gay + gby;
         out.moment[j] = (xa - xm) * gay - (ya - ym) * gax + (xb - xm) * gby - (yb - ym) * gbx;
@@ -179,6 +228,10 @@ class ContinuumColumn final : public DemSessionHandler {
         for (auto g : top_) {
           out.fy[j] += t * nd.fy[g];
           out.moment[j] += (nd.x[g] - xm) * t * nd.fy[g];
+        }
+        if (plate_corner_ >= 0) {
+          out.fy[j] += t * nd.fy[plate_corner_];
+          out.moment[j] += (nd.x[plate_corner_] - xm) * t * nd.fy[plate_corner_];
         }
         out.summary.plate_reaction_x += out.fx[j];
         out.summary.plate_reaction_y += out.fy[j];
@@ -191,6 +244,10 @@ class ContinuumColumn final : public DemSessionHandler {
         for (auto g : rigid_base_) {
           out.fy[j] += t * nd.fy[g];
           out.moment[j] += (nd.x[g] - xm) * t * nd.fy[g];
+        }
+        if (base_corner_ >= 0) {
+          out.fy[j] += t * nd.fy[base_corner_];
+          out.moment[j] += (nd.x[base_corner_] - xm) * t * nd.fy[base_corner_];
         }
       }
     }
@@ -217,8 +274,12 @@ class ContinuumColumn final : public DemSessionHandler {
   fdm::FdmModel model_;
   std::vector<bool> bonded_;
   std::vector<std::int32_t> grid_node_;
-  std::vector<int> share_;
+  std::vector<bool> vertical_, only_vertical_x_, only_horizontal_y_;
+  std::vector<double> share_x_, share_y_;
+  std::int32_t base_corner_ = -1;
   std::vector<std::int32_t> top_, axis_, rigid_base_;
+  std::int32_t plate_corner_ = -1;
+  bool send_stiffness_ = false;
 };
 
 }  // namespace

@@ -116,7 +116,9 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t cycle, protocol::CycleVelocitie
   if (reached && held_cycles_++ >= scene_.loading.hold_cycles) return false;
   auto& m = cell_.model;
   const bool load_now = !reached && static_cast<std::int64_t>(cycle) > scene_.loading.settle_cycles;
-  const double v = load_now ? scene_.loading.footing_velocity : 0.0;
+  double v = load_now ? scene_.loading.footing_velocity : 0.0;
+  // The last loading cycle lands exactly on the target settlement.
+  if (v * dt_ > scene_.loading.target_settlement - settlement_) v = (scene_.loading.target_settlement - settlement_) / dt_;
   if (v != footing_velocity_ || cycle == 1) {
     fdm::set_footing_velocity(m, cell_.mesh.top_nodes, -v);
     footing_velocity_ = v;
