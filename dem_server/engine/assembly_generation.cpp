@@ -190,6 +190,9 @@ std::vector<std::uint32_t> generate_by_radius_expansion(Model& model, const Radi
       for (int extra = 0; extra < 50 && model.last_cycle().max_overlap_ratio > spec.overlap_before_growth; ++extra) {
         model.run(spec.cycles_per_step);
       }
+      // Still overlapping: the assembly is jammed below the target porosity; growing on would only press
+      // grains into each other.
+      if (model.last_cycle().max_overlap_ratio > spec.overlap_before_growth) break;
     }
     model.settle(spec.equilibrium_ratio, spec.max_equilibrium_cycles);
   });

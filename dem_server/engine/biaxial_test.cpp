@@ -89,7 +89,8 @@ BiaxialWalls prepare_biaxial_sample(Model& model, const BiaxialTest& spec, Rando
   generate_by_radius_expansion(model, expansion, random);
 
   // Isotropic consolidation with four servo walls.
-  const double max_speed = 0.05 * largest_radius(spec.gradation) / model.critical_timestep();
+  // A servo wall moves at most 0.2 % of the largest radius per step, so it cannot crash into the sample.
+  const double max_speed = 0.002 * largest_radius(spec.gradation) / model.critical_timestep();
   auto& groups = model.walls().groups;
   set_servo(groups[walls.bottom], 0.0, 1.0, spec.confining_stress, spec.servo_relaxation, max_speed);
   set_servo(groups[walls.top], 0.0, -1.0, spec.confining_stress, spec.servo_relaxation, max_speed);

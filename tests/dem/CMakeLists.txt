@@ -1,6 +1,6 @@
 # DEM engine verification: single contacts against closed forms, invariants, determinism, checkpoint.
 file(GLOB demfdm_dem_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(dem_tests ${demfdm_dem_test_sources})
-target_link_libraries(dem_tests PRIVATE demfdm_dem GTest::gtest_main)
+target_link_libraries(dem_tests PRIVATE demfdm_dem demfdm_dem_runner GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60)

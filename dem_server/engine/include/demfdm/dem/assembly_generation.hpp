@@ -10,8 +10,9 @@ namespace demfdm::dem {
 
 // Radius expansion (PFC's method) inside a simple polygon: radii are drawn until their area makes the target
 // porosity, balls are placed without overlap at a fraction of their size, then all radii are grown in small steps
-// with contact friction off, cycling after each step, and the assembly is cycled to equilibrium. The walls that
-// hold the balls must already be in the model.
+// with contact friction off, cycling after each step, and the assembly is cycled to equilibrium. Growth stops
+// early when the assembly jams (overlaps no longer relax below overlap_before_growth), so the porosity reached
+// may be above the target: measure it. The walls that hold the balls must already be in the model.
 struct RadiusExpansion {
   std::vector<double> polygon_x, polygon_y;  // counter-clockwise or clockwise, no self-intersection
   Gradation gradation;

@@ -1,0 +1,66 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "demfdm/common/scenario_table.hpp"
+#include "demfdm/dem/assembly_generation.hpp"
+#include "demfdm/dem/coupling_interface.hpp"
+#include "demfdm/dem/model.hpp"
+#include "demfdm/dem/random_stream.hpp"
+#include "demfdm/dem_server/dem_output.hpp"
+#include "demfdm/dem_server/dem_scene.hpp"
+#include "demfdm/protocol/dem_session.hpp"
+#include "demfdm/protocol/server_command_line.hpp"
+
+namespace demfdm::dem_coupled {
+
+// The DEM side's part of a coupled scenario: [dem] (model settings, ball and wall materials, gradation,
+// seed; dem_scene.hpp) and [dem.column] (how the column is built in its bore: layered deposition).
+// Other sections ([cell], [clay], [loading], [coupling], [column], [quick]) belong to others and are skipped.
+struct CoupledDemScene {
+  dem_server::DemSceneCommon common;
+  dem::LayeredDeposition deposition;  // bore geometry is taken from the interface
+  std::uint64_t history_interval = 100;
+};
+CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root);
+
+// Built-in default scene (dem_server without --scene): a fine gravel, quick to deposit, for conformance runs.
+const char* default_coupled_dem_scene_text();
+
+// The DEM side of a coupled run (the seed paper's PFC2D side): the interface becomes walls whose nodes move
+// with the FDM node velocities; the column is deposited in the bore they enclose; every cycle returns the
+// force of the balls on each wall segment and its moment about the segment midpoint.
+class CoupledDemSide final : public protocol::DemSessionHandler {
+ public:
+  CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir);
+  ~CoupledDemSide() override;
+  std::uint64_t supported_capabilities() const override;
+  protocol::InterfaceAck define_interface(const protocol::InterfaceDefinition& definition,
+                                          std::uint64_t accepted) override;
+  void run_cycle(const protocol::CycleVelocities& in, protocol::CycleForces& out) override;
+  protocol::CheckpointAck write_checkpoint(const protocol::CheckpointRequest& request) override;
+  void write_snapshot(const protocol::SnapshotRequest& request) override;
+  void finish(protocol::ShutdownReason reason) override;
+
+ private:
+  CoupledDemScene scene_;
+  const ScenarioTable& scenario_;
+  std::string out_dir_;
+  std::unique_ptr<dem::Model> model_;
+  std::unique_ptr<dem::CouplingInterface> interface_;
+  std::unique_ptr<dem_server::DemOutput> output_;
+  std::unique_ptr<dem::RandomStream> random_;
+  bool stiffness_ = false;
+  double wall_fx_ = 0.0, wall_fy_ = 0.0;
+  bool finished_ = false;
+};
+
+// dem_server without a subcommand: serves the DEM side of a coupled run. Returns the exit code.
+int serve_coupled(const protocol::ServerOptions& options);
+
+// `dem_server validate SCENE`: 0 when the DEM side's part of a coupled scene is valid, 2 otherwise.
+int validate_coupled_scene(const std::string& path);
+
+}  // namespace demfdm::dem_coupled

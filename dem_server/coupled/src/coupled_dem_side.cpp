@@ -1,0 +1,209 @@
+#include "demfdm/dem_coupled/coupled_dem_side.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/common/instability_error.hpp"
+#include "demfdm/common/scenario_error.hpp"
+#include "demfdm/common/version.hpp"
+#include "demfdm/dem/instability_error.hpp"
+
+namespace demfdm::dem_coupled {
+
+CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root) {
+  for (const char* other : {"title", "description", "cell", "clay", "loading", "coupling", "column", "quick"}) {
+    root.ignore(other);
+  }
+  CoupledDemScene s;
+  const auto dem = root.table("dem");
+  const auto column = dem.table("column");
+  s.common = dem_server::read_dem_common(dem);
+  auto& d = s.deposition;
+  d.layers = static_cast<int>(column.integer("layers", 5, IntegerRange::closed(1, 1000)));
+  d.porosity = column.real("porosity", 0.18, RealRange::open(0.05, 0.6));
+  d.tamp_stress = column.real("tamp_stress", 50e3, RealRange::non_negative());
+  d.tamp_cycles = static_cast<std::uint64_t>(column.integer("tamp_cycles", 3000, IntegerRange::at_least(0)));
+  d.settle_ratio = column.real("settle_ratio", 5e-3, RealRange::positive());
+  d.max_settle_cycles =
+      static_cast<std::uint64_t>(column.integer("max_settle_cycles", 20000, IntegerRange::at_least(1)));
+  d.max_balls = static_cast<std::uint64_t>(column.integer("max_balls", 200000, IntegerRange::closed(1, 2000000)));
+  d.gradation = s.common.gradation;
+  s.history_interval = static_cast<std::uint64_t>(column.integer("history_interval", 100, IntegerRange::closed(1, 1000000)));
+  root.finish();
+  return s;
+}
+
+const char* default_coupled_dem_scene_text() {
+  return R"(# Built-in default scene of dem_server: a fine gravel deposited in two layers (quick, for conformance runs).
+[dem]
+seed = 1
+gravity = [0.0, -9.81]
+local_damping = 0.7
+[dem.ball]
+density = 2650.0
+kn = 1.0e6
+ks = 5.0e5
+friction = 0.5
+[dem.wall]
+kn = 1.0e6
+ks = 5.0e5
+friction = 0.3
+[dem.gradation]
+radius_min = 1.2e-3
+radius_max = 1.8e-3
+[dem.column]
+layers = 2
+porosity = 0.2
+tamp_stress = 0.0
+tamp_cycles = 0
+settle_ratio = 5.0e-2
+max_settle_cycles = 1500
+)";
+}
+
+CoupledDemSide::CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir)
+    : scene_(scene), scenario_(scenario), out_dir_(std::move(out_dir)) {}
+
+CoupledDemSide::~CoupledDemSide() = default;
+
+std::uint64_t CoupledDemSide::supported_capabilities() const {
+  return protocol::capability::kNodeStiffness | protocol::capability::kSnapshot | protocol::capability::kCheckpoint;
+}
+
+protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::InterfaceDefinition& d, std::uint64_t accepted) {
+  stiffness_ = (accepted & protocol::capability::kNodeStiffness) != 0;
+  auto settings = scene_.common.settings;
+  if (std::abs(settings.thickness - d.thickness) > 1e-12 * d.thickness) {
+    // The interface's thickness is the contract: forces are over it.
+    settings.thickness = d.thickness;
+  }
+  model_ = std::make_unique<dem::Model>(settings, std::vector<dem::BallMaterial>{scene_.common.ball},
+                                        std::vector<dem::WallMaterial>{scene_.common.wall});
+  dem::InterfaceGeometry g;
+  g.node_id = d.node_id;
+  g.node_x = d.node_x;
+  g.node_y = d.node_y;
+  g.segment_a = d.segment_a;
+  g.segment_b = d.segment_b;
+  for (auto k : d.segment_boundary) g.segment_boundary.push_back(static_cast<dem::InterfaceBoundary>(k));
+  interface_ = std::make_unique<dem::CouplingInterface>(*model_, g);
+  random_ = std::make_unique<dem::RandomStream>(scene_.common.seed);
+  double x0, x1, y0, y1;
+  interface_->bounding_box(x0, x1, y0, y1);
+  dem::LayeredDeposition spec = scene_.deposition;
+  spec.height = y1 - y0;
+  dem::generate_column_in_interface(*model_, *interface_, spec, *random_);
+  output_ = std::make_unique<dem_server::DemOutput>(
+      out_dir_, scenario_,
+      std::vector<std::string>{"cycle", "time", "wall_force_x", "wall_force_y", "plate_reaction_y", "kinetic_energy",
+                               "max_overlap_ratio", "contacts"});
+  output_->write_snapshot(*model_);
+  protocol::InterfaceAck ack;
+  ack.particle_count = static_cast<std::uint32_t>(model_->balls().size());
+  ack.critical_time_step = interface_->critical_timestep();
+  return ack;
+}
+
+void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::CycleForces& out) {
+  if (in.has_positions) interface_->reset_node_positions(in.x, in.y);
+  interface_->set_node_velocities(in.vx, in.vy);
+  interface_->step(in.time_step);
+  interface_->segment_loads(out.fx, out.fy, out.moment);
+  out.has_stiffness = stiffness_;
+  if (stiffness_) {
+    interface_->node_stiffness(out.node_stiffness);
+  } else {
+    out.node_stiffness.clear();
+  }
+  const bool sample = in.cycle % scene_.history_interval == 0 || in.cycle == 1;
+  const auto s = interface_->summary(sample);
+  out.summary.plate_reaction_x = s.plate_reaction_x;
+  out.summary.plate_reaction_y = s.plate_reaction_y;
+  out.summary.max_overlap_ratio = s.max_overlap_ratio;
+  out.summary.unbalanced_force_ratio = s.unbalanced_force_ratio;
+  out.summary.kinetic_energy = s.kinetic_energy;
+  out.summary.particle_count = s.particle_count;
+  out.summary.contact_count = s.contact_count;
+  if (sample) {
+    // Totals of what the walls carry, for the action = reaction check against the FDM side's history.
+    wall_fx_ = wall_fy_ = 0.0;
+    for (std::size_t j = 0; j < out.fx.size(); ++j) {
+      const auto k = interface_->segment_boundary()[j];
+      if (k == dem::InterfaceBoundary::kColumnSide || k == dem::InterfaceBoundary::kColumnBase) {
+        wall_fx_ += out.fx[j];
+        wall_fy_ += out.fy[j];
+      }
+    }
+    output_->append_history({static_cast<double>(in.cycle), model_->time(), wall_fx_, wall_fy_, s.plate_reaction_y,
+                             s.kinetic_energy, s.max_overlap_ratio, static_cast<double>(s.contact_count)});
+  }
+}
+
+protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::CheckpointRequest& r) {
+  try {
+    output_->write_checkpoint(*model_);
+    return {r.cycle, true, (std::filesystem::path(out_dir_) / "checkpoint.bin").string()};
+  } catch (const std::exception& e) {
+    return {r.cycle, false, e.what()};
+  }
+}
+
+void CoupledDemSide::write_snapshot(const protocol::SnapshotRequest&) { output_->write_snapshot(*model_); }
+
+void CoupledDemSide::finish(protocol::ShutdownReason) {
+  if (finished_ || !output_) return;
+  finished_ = true;
+  output_->write_snapshot(*model_);
+  output_->flush();
+}
+
+int serve_coupled(const protocol::ServerOptions& options) {
+  // The FDM side drives the session and ends it, also on Ctrl-C: the DEM side waits for its SHUTDOWN.
+  std::signal(SIGINT, SIG_IGN);
+  std::optional<ScenarioTable> root;
+  std::optional<CoupledDemScene> scene;
+  protocol::DemHandshakePolicy policy;
+  try {
+    root.emplace(options.scene.empty()
+                     ? ScenarioTable::from_string(default_coupled_dem_scene_text(), "built-in default scene")
+                     : ScenarioTable::from_file(options.scene));
+    scene.emplace(read_coupled_dem_scene(*root));
+    policy.token = protocol::read_token(options.token_file);
+    std::error_code ec;
+    std::filesystem::create_directories(options.out_dir, ec);
+    if (ec) throw protocol::UsageError(fmt::format("cannot create output directory '{}': {}", options.out_dir, ec.message()));
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitUsageError;
+  } catch (const protocol::UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsageError;
+  }
+  policy.software = fmt::format("dem_server ({})", code_version());
+  CoupledDemSide side(*scene, *root, options.out_dir);
+  const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
+    protocol::serve_dem_session(channel, side, policy);
+  });
+  try {
+    side.finish(protocol::ShutdownReason::kFailureElsewhere);
+  } catch (const std::exception&) {
+  }
+  return code;
+}
+
+int validate_coupled_scene(const std::string& path) {
+  try {
+    (void)read_coupled_dem_scene(ScenarioTable::from_file(path));
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitUsageError;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace demfdm::dem_coupled

@@ -1,0 +1,48 @@
+// dem_server: the DEM (discrete, 2D disks) side of demfdm.
+//   dem_server [--listen ADDR | --connect ADDR] [--token-file F] [--io-timeout S] [--scene FILE] [--out DIR]
+//       serves the DEM side of a coupled run (protocol/SPEC.md section 8)
+//   dem_server run SCENE.toml --out DIR [--quiet]   a standalone DEM scene (biaxial test, column in a box)
+//   dem_server validate SCENE.toml                  checks the DEM side's part of a coupled scene
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/common/instability_error.hpp"
+#include "demfdm/common/scenario_error.hpp"
+#include "demfdm/dem/instability_error.hpp"
+#include "demfdm/dem_coupled/coupled_dem_side.hpp"
+#include "demfdm/dem_server/run_standalone.hpp"
+#include "demfdm/protocol/server_command_line.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"demfdm DEM server: 2D disks, linear contact model"};
+  demfdm::protocol::ServerOptions server;
+  demfdm::protocol::add_server_options(app, server);
+  demfdm::dem_server::StandaloneOptions options;
+  std::string validate_path;
+  CLI::App* validate = app.add_subcommand("validate", "check a coupled scene's DEM part (exit 0 valid, 2 invalid)");
+  validate->add_option("scene", validate_path, "scene file (TOML)")->required();
+  CLI::App* run = app.add_subcommand("run", "run a standalone DEM scene");
+  run->add_option("scene", options.scene_path, "scene file (TOML)")->required();
+  run->add_option("--out", options.out_dir, "output directory")->required();
+  run->add_flag("--quiet", options.quiet, "no progress display");
+  if (auto code = demfdm::protocol::parse_command_line(app, argc, argv)) return *code;
+  if (validate->parsed()) return demfdm::dem_coupled::validate_coupled_scene(validate_path);
+  if (!run->parsed()) return demfdm::dem_coupled::serve_coupled(server);
+  try {
+    return demfdm::dem_server::run_standalone(options) ? demfdm::kExitSuccess : demfdm::kExitRuntimeFailure;
+  } catch (const demfdm::ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return demfdm::kExitUsageError;
+  } catch (const demfdm::dem::TimestepRefusedError& e) {
+    std::fprintf(stderr, "scenario error: %s: %s\n", options.scene_path.c_str(), e.what());
+    return demfdm::kExitUsageError;
+  } catch (const demfdm::InstabilityError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return demfdm::kExitRuntimeFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return demfdm::kExitRuntimeFailure;
+  }
+}

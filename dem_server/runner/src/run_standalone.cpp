@@ -1,0 +1,201 @@
+#include "demfdm/dem_server/run_standalone.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "demfdm/common/progress_bar.hpp"
+#include "demfdm/common/scenario_table.hpp"
+#include "demfdm/common/stop_signal.hpp"
+#include "demfdm/dem/assembly_generation.hpp"
+#include "demfdm/dem/biaxial_test.hpp"
+#include "demfdm/dem_server/dem_output.hpp"
+#include "demfdm/dem_server/dem_scene.hpp"
+
+namespace demfdm::dem_server {
+
+namespace {
+
+const RealRange kPositive = RealRange::positive();
+
+dem::Model make_model(const DemSceneCommon& common) {
+  return dem::Model(common.settings, {common.ball}, {common.wall});
+}
+
+ProgressOptions progress_options(const std::string& label, bool quiet) {
+  ProgressOptions p;
+  p.label = label;
+  p.quiet = quiet;
+  return p;
+}
+
+// [biaxial]: servo-controlled biaxial test; reports peak friction and dilatancy angles.
+bool run_biaxial(const ScenarioTable& scenario, const DemSceneCommon& common, const StandaloneOptions& options) {
+  const ScenarioTable t = scenario.table("biaxial");
+  dem::BiaxialTest spec;
+  spec.width = t.real("width", kPositive);
+  spec.height = t.real("height", kPositive);
+  spec.porosity = t.real("porosity", 0.18, RealRange::open(0.05, 0.6));
+  spec.confining_stress = t.real("confining_stress", kPositive);
+  spec.axial_strain_rate = t.real("axial_strain_rate", kPositive);
+  spec.max_axial_strain = t.real("max_axial_strain", RealRange::open(0.0, 0.5));
+  spec.servo_relaxation = t.real("servo_relaxation", 0.5, RealRange::open_closed(0.0, 1.0));
+  spec.consolidation_tolerance = t.real("consolidation_tolerance", 0.01, RealRange::open(0.0, 1.0));
+  spec.max_consolidation_cycles =
+      static_cast<std::uint64_t>(t.integer("max_consolidation_cycles", 20000, IntegerRange::at_least(1)));
+  spec.record_every = common.history_interval;
+  spec.gradation = common.gradation;
+  if (spec.width < 4.0 * dem::largest_radius(spec.gradation) || spec.height < 4.0 * dem::largest_radius(spec.gradation)) {
+    throw t.error("width", fmt::format("= {} and height = {} must hold at least two of the largest grains (radius {})",
+                                       spec.width, spec.height, dem::largest_radius(spec.gradation)));
+  }
+  scenario.finish();
+
+  DemOutput output(options.out_dir, scenario,
+                   {"cycle", "time", "axial_strain", "lateral_strain", "volumetric_strain", "sigma_axial",
+                    "sigma_lateral", "mobilised_friction_deg", "unbalanced_force_ratio", "max_overlap_ratio"});
+  dem::Model model = make_model(common);
+  dem::RandomStream random(common.seed);
+  if (!options.quiet) std::fprintf(stderr, "dem: generating and consolidating the biaxial sample\n");
+  const dem::BiaxialWalls walls = dem::prepare_biaxial_sample(model, spec, random);
+  output.write_snapshot(model);
+
+  const double expected_cycles = spec.max_axial_strain / spec.axial_strain_rate / model.last_cycle().timestep;
+  ProgressBar progress(static_cast<std::uint64_t>(expected_cycles), progress_options("biaxial", options.quiet));
+  const std::uint64_t start = model.cycle_count();
+  bool stopped = false;
+  const dem::BiaxialResult result =
+      dem::shear_biaxial_sample(model, walls, spec, [&](const dem::Model& m, const dem::BiaxialPoint& p) {
+        output.append_history({static_cast<double>(p.cycle), p.time, p.axial_strain, p.lateral_strain,
+                               p.volumetric_strain, p.sigma_axial, p.sigma_lateral, p.mobilised_friction_deg,
+                               std::nan(""), m.last_cycle().max_overlap_ratio});
+        if ((m.cycle_count() - start) % common.snapshot_interval < spec.record_every) output.write_snapshot(m);
+        progress.update(m.cycle_count() - start);
+        if (stop_requested()) {
+          stopped = true;
+          return false;
+        }
+        return true;
+      });
+  progress.finish();
+  output.write_snapshot(model);
+  output.set_result("peak_friction_angle_deg", result.peak_friction_angle_deg);
+  output.set_result("axial_strain_at_peak", result.axial_strain_at_peak);
+  output.set_result("dilatancy_angle_deg", result.dilatancy_angle_deg);
+  output.set_result("initial_porosity", result.initial_porosity);
+  output.set_result("ball_count", static_cast<double>(result.ball_count));
+  output.write_checkpoint(model);
+  output.flush();
+  std::printf("biaxial: %zu balls, porosity %.4f, peak friction angle %.2f deg at axial strain %.4f, "
+              "dilatancy angle %.2f deg%s\n", result.ball_count, result.initial_porosity,
+              result.peak_friction_angle_deg, result.axial_strain_at_peak, result.dilatancy_angle_deg,
+              stopped ? " (stopped early)" : "");
+  return !stopped;
+}
+
+// [box], [column], [loading]: a gravel column built in a rigid box by layered deposition, loaded by a plate.
+bool run_column_in_box(const ScenarioTable& scenario, const DemSceneCommon& common,
+                       const StandaloneOptions& options) {
+  const ScenarioTable box = scenario.table("box");
+  const double width = box.real("width", kPositive);
+  const double height = box.real("height", kPositive);
+  const ScenarioTable column = scenario.table("column");
+  dem::LayeredDeposition spec;
+  spec.x_min = 0.0;
+  spec.x_max = width;
+  spec.y_bottom = 0.0;
+  spec.height = column.real("height", kPositive);
+  spec.layers = static_cast<int>(column.integer("layers", IntegerRange::closed(1, 1000)));
+  spec.porosity = column.real("porosity", 0.18, RealRange::open(0.05, 0.6));
+  spec.tamp_stress = column.real("tamp_stress", RealRange::non_negative());
+  spec.tamp_cycles = static_cast<std::uint64_t>(column.integer("tamp_cycles", 3000, IntegerRange::at_least(0)));
+  spec.settle_ratio = column.real("settle_ratio", 5e-3, kPositive);
+  spec.max_settle_cycles =
+      static_cast<std::uint64_t>(column.integer("max_settle_cycles", 20000, IntegerRange::at_least(1)));
+  spec.gradation = common.gradation;
+  if (spec.height >= height) {
+    throw column.error("height", fmt::format("= {} must be below the box height {}", spec.height, height));
+  }
+  if (!(common.settings.gravity_y < 0.0)) {
+    throw scenario.table("dem").error("gravity", "must point down (gravity[1] < 0) for layered deposition");
+  }
+  const ScenarioTable loading = scenario.table("loading");
+  const double plate_velocity = loading.real("plate_velocity", kPositive);
+  const double max_settlement = loading.real("max_settlement", kPositive);
+  scenario.finish();
+
+  DemOutput output(options.out_dir, scenario,
+                   {"cycle", "time", "settlement", "plate_stress", "unbalanced_force_ratio", "kinetic_energy",
+                    "max_overlap_ratio"});
+  dem::Model model = make_model(common);
+  model.add_wall("box", {0.0, 0.0, width, width}, {height, 0.0, 0.0, height}, {{0u, 1u}, {1u, 2u}, {2u, 3u}});
+  dem::RandomStream random(common.seed);
+  if (!options.quiet) std::fprintf(stderr, "dem: depositing %d layers\n", spec.layers);
+  dem::generate_by_layered_deposition(model, spec, random);
+  output.write_snapshot(model);
+
+  double top = 0.0;
+  for (std::size_t i = 0; i < model.balls().size(); ++i) top = std::max(top, model.balls().y[i] + model.balls().radius[i]);
+  const std::size_t plate = model.add_wall("plate", {0.0, width}, {top, top}, {{0u, 1u}});
+  dem::WallGroup& g = model.walls().groups[plate];
+  g.motion = dem::WallMotion::kPrescribed;
+  g.velocity_y = -plate_velocity;
+  g.servo_direction_y = -1.0;  // measured stress: the balls push the plate up
+  g.centre_x = 0.5 * width;
+  g.centre_y = top;
+
+  const double dt = model.critical_timestep() * common.settings.safety_factor;
+  ProgressBar progress(static_cast<std::uint64_t>(max_settlement / plate_velocity / dt),
+                       progress_options("column", options.quiet));
+  const std::uint64_t start = model.cycle_count();
+  double settlement = 0.0, peak_stress = 0.0;
+  bool stopped = false;
+  while (settlement < max_settlement) {
+    model.cycle();
+    const dem::WallSystem& w = model.walls();
+    settlement = top - w.nodes.y[w.groups[plate].nodes[0]];
+    const std::uint64_t done = model.cycle_count() - start;
+    if (done % common.history_interval == 0) {
+      const double stress = w.groups[plate].measured_stress;
+      peak_stress = std::max(peak_stress, stress);
+      output.append_history({static_cast<double>(model.cycle_count()), model.time(), settlement, stress,
+                             model.unbalanced_force_ratio(), model.energy_state().kinetic,
+                             model.last_cycle().max_overlap_ratio});
+    }
+    if (done % common.snapshot_interval == 0) output.write_snapshot(model);
+    progress.update(done);
+    if (stop_requested()) {
+      stopped = true;
+      break;
+    }
+  }
+  progress.finish();
+  output.write_snapshot(model);
+  const double final_stress = model.walls().groups[plate].measured_stress;
+  output.set_result("ball_count", static_cast<double>(model.balls().size()));
+  output.set_result("column_top", top);
+  output.set_result("settlement", settlement);
+  output.set_result("plate_stress", final_stress);
+  output.set_result("peak_plate_stress", peak_stress);
+  output.write_checkpoint(model);
+  output.flush();
+  std::printf("column_in_box: %zu balls, column top %.4f m, plate stress %.4g Pa at settlement %.4g m "
+              "(peak %.4g Pa)%s\n", model.balls().size(), top, final_stress, settlement, peak_stress,
+              stopped ? " (stopped early)" : "");
+  return !stopped;
+}
+
+}  // namespace
+
+bool run_standalone(const StandaloneOptions& options) {
+  const ScenarioTable scenario = ScenarioTable::from_file(options.scene_path);
+  const ScenarioTable dem_table = scenario.table("dem");
+  const std::string scene = dem_table.string("scene", {"biaxial", "column_in_box"});
+  const DemSceneCommon common = read_dem_common(dem_table);
+  install_stop_signal_handlers();
+  if (scene == "biaxial") return run_biaxial(scenario, common, options);
+  return run_column_in_box(scenario, common, options);
+}
+
+}  // namespace demfdm::dem_server
