@@ -274,35 +274,45 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const bool aggregate = run.run_type == Run::RT_Aggregate;
       if (aggregate && run.aggregate_name != "median") continue;
       const auto name = run.run_name.function_name + "/" + run.run_name.args;
-      if (aggregate || !saw_aggregate_) microseconds_[name] = run.GetAdjustedRealTime();
+      if (aggregate || !saw_aggregate_) {
+        microseconds_[name] = run.GetAdjustedRealTime();
+        cpu_microseconds_[name] = run.GetAdjustedCPUTime();
+      }
       if (aggregate) saw_aggregate_ = true;
     }
     ConsoleReporter::ReportRuns(runs);
   }
 
+  // Real time is what a coupled run waits; the calling thread's CPU time is steadier on a shared machine.
   void print_ratios() const {
-    std::printf("\nround trip per coupling cycle, real time [us]; ratios against raw\n");
-    std::printf("%-6s %6s %10s %10s %10s %10s %10s\n", "kind", "nodes", "protocol", "transport", "raw",
-                "prot/raw", "trans/raw");
-    for (const Kind kind : {Kind::kTcp, Kind::kUnix}) {
-      for (const int nodes : kNodeCounts) {
-        const double p = lookup(round_trip_name("protocol", kind, nodes));
-        const double t = lookup(round_trip_name("transport", kind, nodes));
-        const double r = lookup(round_trip_name("raw", kind, nodes));
-        if (!(r > 0.0)) continue;
-        std::printf("%-6s %6d %10.2f %10.2f %10.2f %10.3f %10.3f\n", kind_name(kind), nodes, p, t, r, p / r, t / r);
+    for (const bool cpu : {false, true}) {
+      std::printf("\nround trip per coupling cycle, %s [us]; ratios against raw\n",
+                  cpu ? "CPU time of the calling (FDM) thread" : "real time");
+      std::printf("%-6s %6s %10s %10s %10s %10s %10s\n", "kind", "nodes", "protocol", "transport", "raw",
+                  "prot/raw", "trans/raw");
+      const auto& table = cpu ? cpu_microseconds_ : microseconds_;
+      for (const Kind kind : {Kind::kTcp, Kind::kUnix}) {
+        for (const int nodes : kNodeCounts) {
+          const double p = lookup(table, round_trip_name("protocol", kind, nodes));
+          const double t = lookup(table, round_trip_name("transport", kind, nodes));
+          const double r = lookup(table, round_trip_name("raw", kind, nodes));
+          if (!(r > 0.0)) continue;
+          std::printf("%-6s %6d %10.2f %10.2f %10.2f %10.3f %10.3f\n", kind_name(kind), nodes, p, t, r, p / r,
+                      t / r);
+        }
       }
     }
   }
 
  private:
-  double lookup(const std::string& name) const {
-    const auto it = microseconds_.find(name);
-    return it == microseconds_.end() ? std::nan("") : it->second;
+  static double lookup(const std::map<std::string, double>& table, const std::string& name) {
+    const auto it = table.find(name);
+    return it == table.end() ? std::nan("") : it->second;
   }
 
  private:
   std::map<std::string, double> microseconds_;
+  std::map<std::string, double> cpu_microseconds_;
   bool saw_aggregate_ = false;
 };
 
