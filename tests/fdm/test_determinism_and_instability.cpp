@@ -83,7 +83,9 @@ TEST(instability, inverted_zone_is_reported_in_large_strain) {
     EXPECT_EQ(e.quantity(), "area");
     EXPECT_LE(e.value(), 0.0);
     EXPECT_GT(e.cycle(), 5u);
-    EXPECT_NE(std::string(e.what()).find("zone 15 area"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("zone 15 area -"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("m^2 <= 0 (inverted)"), std::string::npos) << e.what();
+    std::printf("detected: %s\n", e.what());
   }
 }
 

@@ -100,7 +100,7 @@ void stiffness_row_sums(const FdmModel& m, std::vector<double>& row_sum, std::ve
 [[noreturn]] void throw_inverted(const FdmModel& m, std::int32_t z, double twice_area) {
   // Reported cycles are 1-based: the cycle in progress (m.cycle counts completed cycles).
   throw InstabilityError(static_cast<std::uint64_t>(m.cycle + 1), "zone", static_cast<std::uint64_t>(z), "area",
-                         0.5 * twice_area, "<=", 0.0);
+                         0.5 * twice_area, "m^2 <= 0 (inverted)");
 }
 
 // The zone pass for the zones of one constitutive model (compile-time), strain mode and pore-fluid presence.
