@@ -18,15 +18,23 @@ gtest_discover_tests(transport_allocation_tests TEST_PREFIX "transport." WORKING
 # The MPI contract runs as one two-rank MPMD job, the way the solvers are started. Open MPI 4.1 refuses
 # to start as root (CI runs as root) unless told twice, and must not count slots or probe network
 # interfaces in a container: the environment below is the test's, not the user's.
+set(demfdm_transport_mpi_environment
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl=self,vader;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_plm=isolated")
 add_executable(transport_mpi_tests mpi_contract_test.cpp)
 target_link_libraries(transport_mpi_tests PRIVATE demfdm_protocol GTest::gtest_main)
 add_test(NAME transport.mpi_contract
-         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:transport_mpi_tests>
-                 : ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:transport_mpi_tests>
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:transport_mpi_tests> --gtest_filter=MpiContract.*
+                 : ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:transport_mpi_tests> --gtest_filter=MpiContract.*
          WORKING_DIRECTORY ${demfdm_transport_scratch})
 set_tests_properties(transport.mpi_contract PROPERTIES
   TIMEOUT 120
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl=self,vader;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_plm=isolated")
+  ENVIRONMENT "${demfdm_transport_mpi_environment}")
+# Without a launcher MPI starts as a world of one rank, where mpi:// must be refused as a usage error.
+add_test(NAME transport.mpi_outside_launcher
+         COMMAND $<TARGET_FILE:transport_mpi_tests> --gtest_filter=MpiOutsideLauncher.*
+         WORKING_DIRECTORY ${demfdm_transport_scratch})
+set_tests_properties(transport.mpi_outside_launcher PROPERTIES TIMEOUT 60
+  ENVIRONMENT "${demfdm_transport_mpi_environment}")
 
 # The benchmark still runs end to end (a few iterations of each case, no timing asserted).
 if(TARGET bench_protocol)

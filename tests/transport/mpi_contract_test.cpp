@@ -211,5 +211,20 @@ TEST(MpiContract, RanksThatDoNotFitTheWorldAreUsageErrors) {
   EXPECT_THROW((void)open_mpi_transport(Address::parse("tcp://127.0.0.1:1")), AddressError);
 }
 
+// Run without a launcher (ctest starts it alone): MPI comes up as a world of one rank.
+TEST(MpiOutsideLauncher, OtherRankAddressIsAUsageErrorNamingTheLauncher) {
+  int size = 0;
+  (void)my_rank();
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  ASSERT_EQ(size, 1) << "this test is meant to run without mpiexec";
+  try {
+    (void)connect_to(Address::parse("mpi://"), 1s);
+    FAIL() << "mpi:// accepted in a world of one rank";
+  } catch (const AddressError& e) {
+    EXPECT_NE(std::string(e.what()).find("mpirun -np 1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)connect_to(Address::parse("mpi://0"), 1s), AddressError);
+}
+
 }  // namespace
 }  // namespace demfdm::protocol
