@@ -1,0 +1,319 @@
+"""The command line of scripts/demfdm: run, resume and validate."""
+import argparse
+import json
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+
+from . import coupled_run, scenario_file, server_validation
+from .console import Console
+from .errors import EXIT_MEANINGS, EXIT_OK, EXIT_RUNTIME_FAILURE, EXIT_USAGE_ERROR, OrchestratorError
+from .progress_display import ProgressDisplay
+from .supervisor import describe_exit
+
+DEFAULT_SCENARIO = os.path.join("scenarios", "stone_column_unit_cell.toml")
+DEFAULT_IO_TIMEOUT_S = 30.0
+RUN_RECORD = "run.json"
+
+DESCRIPTION = """\
+demfdm: runs a coupled DEM-FDM analysis of a stone column in soft clay. The DEM side (dem_server: the
+particles of the column) and the FDM side (fdm_server: the clay) are two programs that talk over the
+versioned protocol of protocol/SPEC.md; this script only launches them, shows progress and collects the
+exit codes. It computes nothing itself."""
+
+EPILOG = """\
+subcommands:
+  run [SCENARIO.toml] --out DIR   validate, then run both sides (default scenario:
+                                  scenarios/stone_column_unit_cell.toml of this repository)
+  resume DIR                      restart both sides from their last checkpoint in DIR (each gets --resume)
+  validate SCENARIO.toml          only check the scenario (TOML syntax, [quick] keys, each server's checks)
+  Each has its own --help.
+
+what lands in DIR:
+  scenario.toml   the scenario both sides ran (a copy, or with --quick the [quick] overrides applied)
+  session.token   random session token, mode 0600; both sides must present it in the handshake
+  dem.log fdm.log each side's stderr (and stdout lines other than progress events)
+  mpirun.log      (mpi transport) mpirun's own messages
+  pids.json       pids of the orchestrator and of both sides while they run
+  run.json        the launch settings, reused by `demfdm resume DIR`
+  plus whatever the servers write there (--out DIR): histories, snapshots, checkpoints, plots.
+
+exit codes (the worst of the two sides; a side ended by a signal counts as 1):
+  0 ok (also a run interrupted with Ctrl-C in which both sides ended cleanly)
+  1 numerical or runtime failure
+  2 usage or scenario error (nothing was launched when the check before the launch failed)
+  3 protocol or peer error (e.g. the other side died or went silent for --io-timeout)
+
+swapping a side:
+  --dem-cmd 'COMMAND' / --fdm-cmd 'COMMAND' replace a side by any program with the fixed server command line
+  of protocol/SPEC.md section 8 (split like a shell would; the orchestrator appends --listen/--connect ADDR
+  --token-file F --io-timeout S --scene F --out DIR). Example: --dem-cmd 'build/bin/mock_dem' runs the
+  FDM side against the mock DEM side. A swapped side is not asked to validate the scenario.
+
+Ctrl-C: the FDM side is asked to stop (it ends the session with SHUTDOWN interrupted, both sides exit); after
+io-timeout + 10 s both are terminated. Press Ctrl-C twice to terminate at once. A side that outlives its peer
+by io-timeout + 10 s is terminated and counted as a failure.
+"""
+
+
+def _io_timeout(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0.05 <= value <= 86400:
+        raise argparse.ArgumentTypeError(f"{text} is out of range; allowed 0.05 to 86400 seconds")
+    return value
+
+
+def _add_side_options(p, repo_root, defaults_from_run=False):
+    suffix = " (default: as in DIR/run.json, else our own server)" if defaults_from_run else ""
+    p.add_argument("--dem-cmd", metavar="COMMAND",
+                   help="command for the DEM side instead of dem_server" + suffix)
+    p.add_argument("--fdm-cmd", metavar="COMMAND",
+                   help="command for the FDM side instead of fdm_server" + suffix)
+    p.add_argument("--bin-dir", metavar="DIR",
+                   help="where our own dem_server and fdm_server are (default: "
+                        f"{os.path.join('build', 'bin')} of this repository)")
+
+
+def _add_launch_options(p, defaults_from_run=False):
+    suffix = " (default: as in DIR/run.json)" if defaults_from_run else ""
+    p.add_argument("--transport", choices=coupled_run.TRANSPORTS, default=None,
+                   help="how the sides talk: tcp on 127.0.0.1 (default), unix socket in DIR, or one mpirun "
+                        "MPMD job" + suffix)
+    p.add_argument("--io-timeout", type=_io_timeout, default=None, metavar="S",
+                   help=f"seconds a silent peer is tolerated by each side (default {DEFAULT_IO_TIMEOUT_S:g})"
+                        + suffix)
+    p.add_argument("--no-plots", action="store_true", help="do not run scripts/plot_results after the run")
+
+
+def build_parser(repo_root):
+    parser = argparse.ArgumentParser(prog="demfdm", description=DESCRIPTION, epilog=EPILOG,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", metavar="{run,resume,validate}")
+
+    run = sub.add_parser("run", help="validate a scenario and run both sides",
+                         formatter_class=argparse.RawDescriptionHelpFormatter,
+                         description="Validates SCENARIO.toml, writes DIR/scenario.toml and DIR/session.token, "
+                                     "launches the DEM side (listening) and the FDM side (connecting), shows "
+                                     "progress and returns the worst exit code.", epilog=EPILOG)
+    run.add_argument("scenario", nargs="?", metavar="SCENARIO.toml",
+                     help=f"scenario file (default: {DEFAULT_SCENARIO} of this repository)")
+    run.add_argument("--out", required=True, metavar="DIR", help="output directory (created if needed)")
+    run.add_argument("--quick", action="store_true",
+                     help="apply the scenario's [quick] table: dotted keys overriding values of the same "
+                          "scenario, e.g. \"dem.column.particle_count\" = 300")
+    _add_launch_options(run)
+    _add_side_options(run, repo_root)
+
+    resume = sub.add_parser("resume", help="restart a run from its last checkpoint",
+                            description="Relaunches the pair of DIR (DIR/scenario.toml, DIR/session.token, the "
+                                        "settings in DIR/run.json) with --resume appended to both commands.")
+    resume.add_argument("dir", metavar="DIR", help="output directory of an earlier `demfdm run`")
+    _add_launch_options(resume, defaults_from_run=True)
+    _add_side_options(resume, repo_root, defaults_from_run=True)
+
+    validate = sub.add_parser("validate", help="only check a scenario",
+                              description="Checks that SCENARIO.toml is TOML, that its [quick] keys exist (with "
+                                          "--quick), and asks dem_server and fdm_server to validate it "
+                                          "(`SERVER validate SCENE`). Exit 0 valid, 2 invalid.")
+    validate.add_argument("scenario", metavar="SCENARIO.toml")
+    validate.add_argument("--quick", action="store_true", help="also check the scenario with [quick] applied")
+    _add_side_options(validate, repo_root)
+    return parser
+
+
+def side_command(label, override, bin_dir):
+    """(argv, is_our_own_server) for one side."""
+    option = f"--{label}-cmd"
+    if override is not None:
+        try:
+            argv = shlex.split(override)
+        except ValueError as e:
+            raise OrchestratorError(f"{option}: cannot split {override!r}: {e}") from None
+        if not argv:
+            raise OrchestratorError(f"{option}: empty command")
+        program = argv[0]
+        if os.sep in program:
+            if not (os.path.isfile(program) and os.access(program, os.X_OK)):
+                raise OrchestratorError(f"{option}: {program}: no such executable file")
+            argv[0] = os.path.abspath(program)  # so DIR/run.json still names it from another directory
+        elif shutil.which(program) is None:
+            raise OrchestratorError(f"{option}: {program}: command not found on PATH")
+        return argv, False
+    path = os.path.join(bin_dir, f"{label}_server")
+    if not (os.path.isfile(path) and os.access(path, os.X_OK)):
+        raise OrchestratorError(f"{path}: not built (cmake --build build --target {label}_server), "
+                                f"or pass {option} 'COMMAND'")
+    return [path], True
+
+
+def _validate_sides(commands, scene, console):
+    for label, (argv, own) in commands.items():
+        if own:
+            server_validation.validate_with_server(f"{label}_server", argv, scene, console.note)
+
+
+def _summary(run, code):
+    text = (f"DEM side ({run.dem.name}): {describe_exit(run.dem)}; FDM side ({run.fdm.name}): "
+            f"{describe_exit(run.fdm)} -> exit {code} ({EXIT_MEANINGS.get(code, '?')})")
+    if run.interrupted:
+        text += "; interrupted by the user"
+    return text
+
+
+def _plot(repo_root, out_dir, console):
+    script = os.path.join(repo_root, "scripts", "plot_results")
+    if not os.path.isfile(script):
+        return
+    python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    command = [script, out_dir] if os.access(script, os.X_OK) else [python, script, out_dir]
+    console.note(f"plotting: {' '.join(shlex.quote(c) for c in command)}")
+    try:
+        done = subprocess.run(command, stdin=subprocess.DEVNULL)
+    except OSError as e:
+        console.note(f"plotting failed: cannot run {script}: {e.strerror} (the run's results are unaffected)")
+        return
+    if done.returncode != 0:
+        console.note(f"plotting failed with exit code {done.returncode} (the run's results are unaffected)")
+
+
+def _launch(repo_root, plan, no_plots, console):
+    progress = ProgressDisplay(console)
+    run = coupled_run.CoupledRun(plan, console, progress)
+    code = run.run()
+    console.note(_summary(run, code))
+    if code == EXIT_OK and not run.interrupted and not no_plots:
+        _plot(repo_root, plan.out_dir, console)
+    return code
+
+
+def _write_run_record(out_dir, record):
+    with open(os.path.join(out_dir, RUN_RECORD), "w", encoding="utf-8") as f:
+        json.dump(record, f, indent=2)
+        f.write("\n")
+
+
+def _override_text(command):
+    argv, own = command
+    return None if own else shlex.join(argv)
+
+
+def command_run(args, repo_root, console):
+    source = args.scenario or os.path.join(repo_root, DEFAULT_SCENARIO)
+    scenario = scenario_file.load_scenario(source)
+    text, note = scenario_file.run_scenario_text(source, scenario, args.quick)
+    bin_dir = args.bin_dir or os.path.join(repo_root, "build", "bin")
+    commands = {"dem": side_command("dem", args.dem_cmd, bin_dir),
+                "fdm": side_command("fdm", args.fdm_cmd, bin_dir)}
+    transport = args.transport or "tcp"
+    if transport == "mpi":
+        coupled_run.find_mpirun()
+    _validate_sides(commands, source, console)
+
+    out_dir = os.path.abspath(args.out)
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as e:
+        raise OrchestratorError(f"--out {args.out}: cannot create the directory: {e.strerror}") from None
+    if os.path.exists(os.path.join(out_dir, "session.token")):
+        console.note(f"{out_dir} holds an earlier run: its files are overwritten")
+    scene = os.path.join(out_dir, "scenario.toml")
+    scenario_file.write_run_scenario(source, text, scene)
+    if note:
+        console.note(note)
+    if text is not None:
+        _validate_sides(commands, scene, console)
+    token_file = os.path.join(out_dir, "session.token")
+    coupled_run.write_session_token(token_file)
+    io_timeout = args.io_timeout if args.io_timeout is not None else DEFAULT_IO_TIMEOUT_S
+    _write_run_record(out_dir, {"scenario_source": os.path.abspath(source), "quick": args.quick,
+                                "transport": transport, "io_timeout": io_timeout,
+                                "dem_cmd": _override_text(commands["dem"]), "fdm_cmd": _override_text(commands["fdm"]),
+                                "bin_dir": os.path.abspath(args.bin_dir) if args.bin_dir else None})
+    plan = coupled_run.RunPlan(out_dir=out_dir, scene=scene, token_file=token_file, io_timeout=io_timeout,
+                               transport=transport, dem_command=commands["dem"][0],
+                               fdm_command=commands["fdm"][0])
+    return _launch(repo_root, plan, args.no_plots, console)
+
+
+def command_resume(args, repo_root, console):
+    out_dir = os.path.abspath(args.dir)
+    if not os.path.isdir(out_dir):
+        raise OrchestratorError(f"resume: {args.dir}: no such directory")
+    scene = os.path.join(out_dir, "scenario.toml")
+    token_file = os.path.join(out_dir, "session.token")
+    missing = [os.path.basename(p) for p in (scene, token_file) if not os.path.isfile(p)]
+    if missing:
+        raise OrchestratorError(f"resume: {args.dir} has no {' and no '.join(missing)}: "
+                                "it is not the output directory of a `demfdm run`")
+    record = {}
+    record_path = os.path.join(out_dir, RUN_RECORD)
+    if os.path.isfile(record_path):
+        try:
+            with open(record_path, encoding="utf-8") as f:
+                record = json.load(f)
+        except (OSError, ValueError) as e:
+            raise OrchestratorError(f"resume: {record_path}: unreadable: {e}") from None
+        if not isinstance(record, dict):
+            raise OrchestratorError(f"resume: {record_path}: not a JSON object")
+    scenario_file.load_scenario(scene)
+    bin_dir = args.bin_dir or record.get("bin_dir") or os.path.join(repo_root, "build", "bin")
+    dem_cmd = args.dem_cmd if args.dem_cmd is not None else record.get("dem_cmd")
+    fdm_cmd = args.fdm_cmd if args.fdm_cmd is not None else record.get("fdm_cmd")
+    commands = {"dem": side_command("dem", dem_cmd, bin_dir), "fdm": side_command("fdm", fdm_cmd, bin_dir)}
+    transport = args.transport or record.get("transport") or "tcp"
+    if transport not in coupled_run.TRANSPORTS:
+        raise OrchestratorError(f"resume: {record_path}: unknown transport {transport!r}")
+    if transport == "mpi":
+        coupled_run.find_mpirun()
+    io_timeout = args.io_timeout if args.io_timeout is not None else record.get("io_timeout",
+                                                                               DEFAULT_IO_TIMEOUT_S)
+    _validate_sides(commands, scene, console)
+    plan = coupled_run.RunPlan(out_dir=out_dir, scene=scene, token_file=token_file, io_timeout=float(io_timeout),
+                               transport=transport, dem_command=commands["dem"][0],
+                               fdm_command=commands["fdm"][0], resume=True)
+    return _launch(repo_root, plan, args.no_plots, console)
+
+
+def command_validate(args, repo_root, console):
+    scenario = scenario_file.load_scenario(args.scenario)
+    text, note = scenario_file.run_scenario_text(args.scenario, scenario, args.quick)
+    bin_dir = args.bin_dir or os.path.join(repo_root, "build", "bin")
+    commands = {"dem": side_command("dem", args.dem_cmd, bin_dir),
+                "fdm": side_command("fdm", args.fdm_cmd, bin_dir)}
+    _validate_sides(commands, args.scenario, console)
+    if text is not None:
+        with tempfile.TemporaryDirectory(prefix="demfdm-validate-") as tmp:
+            quick_scene = os.path.join(tmp, "scenario.toml")
+            scenario_file.write_run_scenario(args.scenario, text, quick_scene)
+            _validate_sides(commands, quick_scene, console)
+    elif note:
+        console.note(note)
+    console.note(f"{args.scenario}: valid" + (" (also with [quick] applied)" if text is not None else ""))
+    return EXIT_OK
+
+
+def main(argv, repo_root):
+    parser = build_parser(repo_root)
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_USAGE_ERROR
+    console = Console()
+    handlers = {"run": command_run, "resume": command_resume, "validate": command_validate}
+    try:
+        return handlers[args.command](args, repo_root, console)
+    except OrchestratorError as e:
+        message = str(e)
+        first = message.partition("\n")[0]
+        prefix = "" if first.startswith("scenario error:") or first.startswith("error:") else "error: "
+        console.stderr_line(f"demfdm: {prefix}{message}")
+        return e.code
+    except KeyboardInterrupt:
+        console.stderr_line("demfdm: interrupted before anything was launched")
+        return EXIT_RUNTIME_FAILURE

@@ -1,0 +1,124 @@
+"""Waiting for both sides of a run, and ending them in order when something goes wrong.
+
+- Ctrl-C or SIGTERM to the orchestrator: SIGINT goes to the FDM side only (it ends the session with
+  SHUTDOWN(interrupted), and both sides exit cleanly); after io-timeout + 10 s both get SIGTERM, 5 s later
+  SIGKILL. A second Ctrl-C skips the wait and sends SIGTERM at once.
+- One side exited: the other must notice by itself (its peer closed, or is silent for its io-timeout: exit 3);
+  if it is still running io-timeout + 10 s later it is terminated the same way, and that counts as a failure.
+"""
+import signal
+import time
+
+from .errors import EXIT_MEANINGS, EXIT_RUNTIME_FAILURE
+
+KILL_AFTER_TERM_S = 5.0
+POLL_INTERVAL_S = 0.05
+
+
+class StopRequests:
+    """Counts SIGINT/SIGTERM to the orchestrator while installed."""
+
+    def __init__(self):
+        self.count = 0
+        self._previous = {}
+
+    def _handler(self, signum, _frame):
+        self.count += 1
+
+    def install(self):
+        for s in (signal.SIGINT, signal.SIGTERM):
+            self._previous[s] = signal.signal(s, self._handler)
+
+    def restore(self):
+        for s, h in self._previous.items():
+            signal.signal(s, h)
+        self._previous.clear()
+
+
+def exit_code_of(side):
+    """A side's code for the worst-of: its exit code, 1 when a signal ended it, at least 1 when we had to."""
+    code = side.poll()
+    code = EXIT_RUNTIME_FAILURE if code < 0 else code
+    return max(code, EXIT_RUNTIME_FAILURE) if side.killed_by_us else code
+
+
+def describe_exit(side):
+    code = side.poll()
+    if code < 0:
+        try:
+            name = signal.Signals(-code).name
+        except ValueError:
+            name = f"signal {-code}"
+        text = f"killed by {name}"
+    else:
+        text = f"exit {code} ({EXIT_MEANINGS.get(code, 'unexpected exit code')})"
+    if side.killed_by_us:
+        text += ", stopped by demfdm after the wait ran out"
+    if side.note:
+        text += f"; {side.note}"
+    return text
+
+
+def supervise(dem, fdm, io_timeout, stops, console, extra_process=None, on_tick=None, clock=time.monotonic):
+    """Waits until both sides have exited. `extra_process` (mpirun) is ended after both ranks are done.
+    Returns True when the user interrupted the run."""
+    grace = io_timeout + 10.0
+    sides = (dem, fdm)
+    first_exit = None
+    interrupt_at = None
+    term_at = None
+    handled_stops = 0
+
+    def terminate(alive, reason):
+        nonlocal term_at
+        console.note(reason)
+        for s in alive:
+            s.killed_by_us = True
+            s.send_signal(signal.SIGTERM)
+        term_at = clock()
+
+    while True:
+        if on_tick is not None:
+            on_tick()
+        alive = [s for s in sides if s.poll() is None]
+        if not alive:
+            break
+        now = clock()
+        if stops.count > handled_stops:
+            handled_stops = stops.count
+            if interrupt_at is None:
+                interrupt_at = now
+                if fdm.poll() is None:
+                    console.note(f"interrupted: asking the FDM side to end the session; waiting up to {grace:g} s "
+                                 "(Ctrl-C again to stop both sides at once)")
+                    fdm.send_signal(signal.SIGINT)
+            elif term_at is None:
+                terminate(alive, "interrupted again: terminating " + " and ".join(s.name for s in alive))
+        if first_exit is None and len(alive) < len(sides):
+            first_exit = now
+        if term_at is None:
+            if first_exit is not None and now - first_exit > grace:
+                terminate(alive, f"{alive[0].name} still runs {grace:g} s after its peer exited: terminating it")
+            elif interrupt_at is not None and now - interrupt_at > grace:
+                terminate(alive, f"still running {grace:g} s after the interrupt: terminating " +
+                          " and ".join(s.name for s in alive))
+        elif now - term_at > KILL_AFTER_TERM_S:
+            for s in alive:
+                s.send_signal(signal.SIGKILL)
+        time.sleep(POLL_INTERVAL_S)
+
+    if extra_process is not None:
+        _end_process(extra_process, KILL_AFTER_TERM_S, clock)
+    return interrupt_at is not None
+
+
+def _end_process(process, wait_s, clock):
+    """Gives a process (mpirun, once its ranks are done) wait_s to exit, then SIGTERM, then SIGKILL."""
+    for signum in (None, signal.SIGTERM, signal.SIGKILL):
+        if signum is not None and process.poll() is None:
+            process.send_signal(signum)
+        deadline = clock() + wait_s
+        while process.poll() is None and clock() < deadline:
+            time.sleep(POLL_INTERVAL_S)
+        if process.poll() is not None:
+            return

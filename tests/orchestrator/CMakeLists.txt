@@ -1,0 +1,18 @@
+# Orchestrator layer: scripts/demfdm (Python, standard library only, run by Debian's /usr/bin/python3) against
+# the mock sides, which speak the real protocol, and against fake_server.py, which plays our own servers
+# (validate subcommand, progress lines, --resume, Ctrl-C behaviour). One CTest entry per test class.
+set(demfdm_orchestrator_scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+file(MAKE_DIRECTORY ${demfdm_orchestrator_scratch})
+
+set(demfdm_orchestrator_tests
+  TomlWriterTest ProgressDisplayTest MockRunTest PeerLossTest HungPeerTest InterruptTest BadInputTest
+  ServerValidationTest ProgressRunTest ResumeTest)
+foreach(test_class IN LISTS demfdm_orchestrator_tests)
+  add_test(NAME orchestrator.${test_class}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/orchestrator_test.py
+                   --demfdm ${CMAKE_SOURCE_DIR}/scripts/demfdm
+                   --mock-dem $<TARGET_FILE:mock_dem> --mock-fdm $<TARGET_FILE:mock_fdm>
+                   --scratch ${demfdm_orchestrator_scratch} ${test_class}
+           WORKING_DIRECTORY ${demfdm_orchestrator_scratch})
+  set_tests_properties(orchestrator.${test_class} PROPERTIES TIMEOUT 60)
+endforeach()

@@ -1,0 +1,516 @@
+#!/usr/bin/python3
+"""Tests of scripts/demfdm (the orchestrator) against the mock sides and against fake_server.py.
+
+Run by CTest with the paths of the build tree:
+  orchestrator_test.py --demfdm SCRIPT --mock-dem EXE --mock-fdm EXE --scratch DIR [unittest names...]
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import stat
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FAKE = os.path.join(HERE, "fake_server.py")
+TINY = os.path.join(HERE, "tiny_scenario.toml")
+CONFIG = argparse.Namespace()
+
+
+def load_package():
+    """The orchestrator's own modules, for the unit tests of its pure parts."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(CONFIG.demfdm)))
+    import demfdm_orchestrator.progress_display as progress_display
+    import demfdm_orchestrator.scenario_file as scenario_file
+    import demfdm_orchestrator.toml_writer as toml_writer
+    from demfdm_orchestrator.errors import OrchestratorError
+    return toml_writer, scenario_file, progress_display, OrchestratorError
+
+
+class ScratchTestCase(unittest.TestCase):
+    def setUp(self):
+        os.makedirs(CONFIG.scratch, exist_ok=True)
+        self.tmp = tempfile.mkdtemp(prefix=f"{self.id().rsplit('.', 1)[-1]}-", dir=CONFIG.scratch)
+        self.out = os.path.join(self.tmp, "run")
+
+    def tearDown(self):
+        if not self._outcome.result.errors and not self._outcome.result.failures:
+            shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def demfdm(self, *args, timeout=60):
+        return subprocess.run([CONFIG.demfdm, *args], capture_output=True, text=True, timeout=timeout,
+                              stdin=subprocess.DEVNULL)
+
+    def start(self, *args):
+        return subprocess.Popen([CONFIG.demfdm, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                stdin=subprocess.DEVNULL)
+
+    def wait_for_pid(self, key, deadline_s=10.0):
+        path = os.path.join(self.out, "pids.json")
+        end = time.monotonic() + deadline_s
+        while time.monotonic() < end:
+            try:
+                with open(path, encoding="utf-8") as f:
+                    pid = json.load(f).get(key)
+                if pid:
+                    return pid
+            except (OSError, ValueError):
+                pass
+            time.sleep(0.05)
+        self.fail(f"no {key} pid in {path} within {deadline_s} s")
+
+    def fake_bin_dir(self):
+        """A directory with dem_server and fdm_server that are fake_server.py."""
+        bin_dir = os.path.join(self.tmp, "bin")
+        os.makedirs(bin_dir)
+        for name in ("dem_server", "fdm_server"):
+            os.symlink(FAKE, os.path.join(bin_dir, name))
+        return bin_dir
+
+    def write_scenario(self, text):
+        path = os.path.join(self.tmp, "scenario_under_test.toml")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+        return path
+
+
+class TomlWriterTest(unittest.TestCase):
+    def setUp(self):
+        self.toml_writer, self.scenario_file, _, self.OrchestratorError = load_package()
+
+    def round_trip(self, document):
+        text = self.toml_writer.dumps(document)
+        self.assertEqual(tomllib.loads(text), document, text)
+
+    def test_scalars_and_strings(self):
+        self.round_trip({"i": -7, "big": 2**62, "b": True, "f": False, "x": 0.1, "tiny": 5e-324, "huge": 1.5e300,
+                         "neg_zero": -0.0, "inf": float("inf"), "ninf": float("-inf"),
+                         "s": 'quote " backslash \\ tab \t newline \n bell \x07 del \x7f unicode \u00e9\u4e2d',
+                         "empty": "", "key with space": 1, "dotted.key": 2, "": 3, "é": 4})
+
+    def test_doubles_are_exact(self):
+        values = [0.1 * k for k in range(50)] + [1.0 / 3.0, 2.0 / 7.0, 1e-5, 6.02214076e23]
+        text = self.toml_writer.dumps({"v": values})
+        self.assertEqual([v.hex() for v in tomllib.loads(text)["v"]], [v.hex() for v in values])
+
+    def test_nesting(self):
+        self.round_trip({"title": "t",
+                         "a": {"b": {"c": 1, "d": [1, 2]}, "e": {}},
+                         "arrays": {"nested": [[1, 2], [3.5], []], "strings": ["x", "y"],
+                                    "inline": [[{"p": 1}, {"q": [2]}]]},
+                         "layers": [{"name": "clay", "props": {"k": 1.0}, "sub": [{"z": 1}, {"z": 2}]},
+                                    {"name": "sand"}],
+                         "empty_array": []})
+
+    def test_datetimes(self):
+        doc = tomllib.loads("d = 1979-05-27\nt = 07:32:00\ndt = 1979-05-27T07:32:00Z\nl = 1979-05-27T07:32:00\n")
+        self.round_trip(doc)
+
+    def test_quick_overrides_apply_and_drop_the_quick_table(self):
+        with open(TINY, "rb") as f:
+            scenario = tomllib.load(f)
+        text, note = self.scenario_file.run_scenario_text(TINY, scenario, quick=True)
+        effective = tomllib.loads(text)
+        self.assertNotIn("quick", effective)
+        self.assertEqual(effective["dem"]["column"]["particle_count"], 300)
+        self.assertEqual(effective["fdm"]["loading"]["target_settlement"], 0.005)
+        # Everything else is untouched.
+        expected = {k: v for k, v in scenario.items() if k != "quick"}
+        expected["dem"]["column"]["particle_count"] = 300
+        expected["fdm"]["loading"]["target_settlement"] = 0.005
+        self.assertEqual(effective, expected)
+        self.assertIn("dem.column.particle_count = 300", note)
+
+    def test_nested_quick_table_names_the_same_keys(self):
+        scenario = tomllib.loads("[a.b]\nc = 1\nd = 2\n[quick.a.b]\nc = 5\n")
+        self.assertEqual(self.scenario_file.apply_overrides(
+            scenario, self.scenario_file.quick_overrides(scenario, "s.toml"), "s.toml"), {"a": {"b": {"c": 5, "d": 2}}})
+
+    def test_unknown_and_table_keys_are_named(self):
+        scenario = tomllib.loads('[a.b]\nc = 1\n[quick]\n"a.b.x" = 1\n"nope.c" = 2\n"a.b" = 3\n"a.b.c.d" = 4\n')
+        with self.assertRaises(self.OrchestratorError) as caught:
+            self.scenario_file.run_scenario_text("s.toml", scenario, quick=True)
+        message = str(caught.exception)
+        self.assertEqual(caught.exception.code, 2)
+        self.assertTrue(message.startswith("scenario error: s.toml:"), message)
+        for key in ("'a.b.x'", "'nope.c'", "'a.b'", "'a.b.c.d'"):
+            self.assertIn(key, message)
+
+    def test_without_quick_the_scenario_is_copied(self):
+        with open(TINY, "rb") as f:
+            scenario = tomllib.load(f)
+        self.assertEqual(self.scenario_file.run_scenario_text(TINY, scenario, quick=False), (None, None))
+
+
+class RecordingConsole:
+    def __init__(self, interactive):
+        self.interactive = interactive
+        self.lines = []
+
+    def status(self, text):
+        self.lines.append(text)
+
+    def end_status(self):
+        pass
+
+
+class ProgressDisplayTest(unittest.TestCase):
+    def setUp(self):
+        _, _, self.progress, _ = load_package()
+        self.now = 0.0
+
+    def display(self, interactive):
+        console = RecordingConsole(interactive)
+        return self.progress.ProgressDisplay(console, clock=lambda: self.now), console
+
+    def event(self, cycle, settlement, target=0.03, kind="progress"):
+        return {"event": kind, "cycle": cycle, "settlement": settlement, "target": target}
+
+    def test_terminal_redraws_at_most_four_times_a_second(self):
+        display, console = self.display(interactive=True)
+        for k in range(1000):  # 1000 events over 2 s
+            self.now = k * 0.002
+            display.on_event(self.event(k, 0.03 * k / 1000))
+        self.assertLessEqual(len(console.lines), 2 * 4 + 1)
+        self.assertGreaterEqual(len(console.lines), 2 * 4 - 1)
+
+    def test_plain_output_every_tenth_or_ten_seconds(self):
+        display, console = self.display(interactive=False)
+        # 0 .. 50 % in 1 s: a line at the start and at each 10 %, however many events.
+        for k in range(501):
+            self.now = k * 0.002
+            display.on_event(self.event(k, 0.03 * k / 1000))
+        self.assertEqual(len(console.lines), 6, console.lines)
+        # Then no progress for 35 s, an event every second: a line every 10 s.
+        for k in range(1, 36):
+            self.now = 1.0 + k
+            display.on_event(self.event(500 + k, 0.015))
+        self.assertEqual(len(console.lines), 6 + 3, console.lines)
+
+    def test_fraction_rate_and_eta(self):
+        display, console = self.display(interactive=False)
+        display.on_event(self.event(0, 0.0))
+        self.now = 10.0
+        display.on_event(self.event(1000, 0.01))
+        line = console.lines[-1]
+        # 1/3 of 30 mm after 10 s at 100 cycles/s: 20 s to go.
+        self.assertIn("settlement 10 mm of 30 mm (33.3 %)", line)
+        self.assertIn("100 cycles/s", line)
+        self.assertIn("ETA 20.0s", line)
+
+    def test_done_event_and_events_without_target(self):
+        display, console = self.display(interactive=False)
+        display.on_event({"event": "progress", "cycle": 10})
+        self.now = 2.0
+        display.on_event({"event": "progress", "cycle": 30})
+        self.now = 10.0
+        display.on_event({"event": "progress", "cycle": 50})
+        self.assertEqual(len(console.lines), 2)
+        self.assertNotIn("settlement", console.lines[-1])
+        self.assertIn("cycle 50, 4 cycles/s", console.lines[-1])
+        self.now = 20.0
+        display.on_event({"event": "progress", "cycle": 55})
+        self.assertIn("cycle 55, 2.25 cycles/s", console.lines[-1])
+        display.on_event({"event": "done", "cycle": 60, "settlement": 0.03})
+        self.assertTrue(console.lines[-1].startswith("demfdm: done: "), console.lines[-1])
+        display.on_event(self.event(70, 0.03))
+        self.assertEqual(len(console.lines), 4)
+
+    def test_only_event_lines_are_events(self):
+        parse = self.progress.parse_event
+        self.assertEqual(parse('{"event": "progress", "cycle": 1}'), {"event": "progress", "cycle": 1})
+        for line in ("mock_fdm: 300 cycles", "{not json", '{"cycle": 1}', "[1, 2]", '{"event": 5}', ""):
+            self.assertIsNone(parse(line), line)
+
+    def test_bad_numbers_are_ignored(self):
+        display, console = self.display(interactive=False)
+        display.on_event({"event": "progress", "cycle": "many", "settlement": None, "target": True})
+        display.on_event({"event": "other"})
+        self.assertEqual(console.lines, [])
+
+
+class MockRunTest(ScratchTestCase):
+    """Whole runs of the two mocks, which speak the real protocol."""
+
+    def check_run(self, transport, out=None):
+        out = out or self.out
+        done = self.demfdm("run", TINY, "--quick", "--out", out, "--transport", transport, "--io-timeout", "10",
+                           "--dem-cmd", CONFIG.mock_dem, "--fdm-cmd", CONFIG.mock_fdm, "--no-plots")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        mode = stat.S_IMODE(os.stat(os.path.join(out, "session.token")).st_mode)
+        self.assertEqual(mode, 0o600)
+        with open(os.path.join(out, "session.token"), encoding="utf-8") as f:
+            token = f.read().strip()
+        self.assertRegex(token, r"^[0-9a-f]{32}$")
+        with open(os.path.join(out, "scenario.toml"), "rb") as f:
+            self.assertEqual(tomllib.load(f)["dem"]["column"]["particle_count"], 300)
+        for log in ("dem.log", "fdm.log"):
+            self.assertTrue(os.path.isfile(os.path.join(out, log)), log)
+        with open(os.path.join(out, "fdm.log"), encoding="utf-8") as f:
+            self.assertIn("mock_fdm: 300 cycles", f.read())
+        self.assertIn("[fdm] mock_fdm: 300 cycles", done.stdout)
+        self.assertIn("exit 0 (ok); FDM side (mock_fdm): exit 0 (ok) -> exit 0", done.stderr)
+        self.assertFalse(os.path.exists(os.path.join(out, "demfdm.sock")))
+        return done
+
+    def test_tcp(self):
+        self.check_run("tcp")
+
+    def test_unix(self):
+        self.check_run("unix")
+
+    def test_unix_long_directory_uses_a_short_socket_path(self):
+        out = os.path.join(self.tmp, "d" * 120)
+        self.check_run("unix", out)
+
+    def test_mpi(self):
+        self.check_run("mpi")
+        self.assertTrue(os.path.isfile(os.path.join(self.out, "mpirun.log")))
+
+
+class PeerLossTest(ScratchTestCase):
+    """A side that dies mid-run: the other notices within its io-timeout (exit 3), and so does the orchestrator."""
+
+    IO_TIMEOUT = 3.0
+
+    def kill_side_mid_run(self, victim, transport="tcp"):
+        run = self.start("run", TINY, "--out", self.out, "--transport", transport, "--io-timeout",
+                         f"{self.IO_TIMEOUT:g}", "--dem-cmd", CONFIG.mock_dem,
+                         "--fdm-cmd", f"{CONFIG.mock_fdm} --cycles 100000000", "--no-plots")
+        try:
+            pid = self.wait_for_pid(victim)
+            time.sleep(1.0)
+            self.assertIsNone(run.poll(), "the run ended before the side was killed")
+            os.kill(pid, signal.SIGKILL)
+            killed_at = time.monotonic()
+            _, stderr = run.communicate(timeout=self.IO_TIMEOUT + 15)
+            elapsed = time.monotonic() - killed_at
+        finally:
+            if run.poll() is None:
+                run.kill()
+        self.assertEqual(run.returncode, 3, stderr)
+        survivor = "FDM side (mock_fdm)" if victim == "dem" else "DEM side (mock_dem)"
+        self.assertIn(f"{survivor}: exit 3 (protocol or peer error)", stderr)
+        self.assertIn("killed by SIGKILL", stderr)
+        self.assertLess(elapsed, self.IO_TIMEOUT + 5.0)
+
+    def test_dem_killed_fdm_exits_3(self):
+        self.kill_side_mid_run("dem")
+
+    def test_fdm_killed_dem_exits_3(self):
+        self.kill_side_mid_run("fdm")
+
+    def test_dem_killed_over_mpi(self):
+        self.kill_side_mid_run("dem", "mpi")
+
+
+class HungPeerTest(ScratchTestCase):
+    def test_side_outliving_its_peer_is_stopped_and_counted_as_failure(self):
+        io_timeout = 0.5
+        run = self.start("run", TINY, "--out", self.out, "--io-timeout", f"{io_timeout:g}",
+                         "--dem-cmd", f"{FAKE} --role dem",
+                         "--fdm-cmd", f"{FAKE} --role fdm --cycles 100000 --ignore-lost-peer", "--no-plots")
+        try:
+            pid = self.wait_for_pid("dem")
+            time.sleep(0.5)
+            os.kill(pid, signal.SIGKILL)
+            killed_at = time.monotonic()
+            _, stderr = run.communicate(timeout=io_timeout + 25)
+            elapsed = time.monotonic() - killed_at
+        finally:
+            if run.poll() is None:
+                run.kill()
+        self.assertEqual(run.returncode, 1, stderr)
+        self.assertIn("still runs 10.5 s after its peer exited", stderr)
+        self.assertIn("stopped by demfdm", stderr)
+        self.assertGreater(elapsed, io_timeout + 10.0)
+        self.assertLess(elapsed, io_timeout + 10.0 + 6.0)
+
+
+class InterruptTest(ScratchTestCase):
+    def test_sigint_ends_the_session_through_the_fdm_side(self):
+        run = self.start("run", TINY, "--out", self.out, "--io-timeout", "5", "--dem-cmd", f"{FAKE} --role dem",
+                         "--fdm-cmd", f"{FAKE} --role fdm --cycles 100000", "--no-plots")
+        try:
+            self.wait_for_pid("fdm")
+            time.sleep(1.0)
+            run.send_signal(signal.SIGINT)
+            stdout, stderr = run.communicate(timeout=15)
+        finally:
+            if run.poll() is None:
+                run.kill()
+        self.assertEqual(run.returncode, 0, stderr)
+        self.assertIn("[fdm] fake fdm: interrupted after cycle", stdout)
+        self.assertIn("[dem] fake dem: session ended (interrupted)", stderr)
+        self.assertIn("interrupted by the user", stderr)
+        # SIGINT went to the FDM side only.
+        self.assertFalse(os.path.exists(os.path.join(self.out, "fake_dem.sigint")))
+
+    def test_second_sigint_terminates_both(self):
+        run = self.start("run", TINY, "--out", self.out, "--io-timeout", "30", "--dem-cmd", f"{FAKE} --role dem",
+                         "--fdm-cmd", f"{FAKE} --role fdm --cycles 100000 --ignore-lost-peer", "--no-plots")
+        try:
+            dem = self.wait_for_pid("dem")
+            time.sleep(0.5)
+            # An FDM side that ignores the first request: kill the DEM side so the FDM side hangs.
+            os.kill(dem, signal.SIGKILL)
+            time.sleep(1.0)
+            run.send_signal(signal.SIGINT)
+            time.sleep(0.5)
+            run.send_signal(signal.SIGINT)
+            _, stderr = run.communicate(timeout=10)
+        finally:
+            if run.poll() is None:
+                run.kill()
+        self.assertEqual(run.returncode, 1, stderr)
+        self.assertIn("interrupted again: terminating", stderr)
+
+
+class BadInputTest(ScratchTestCase):
+    def check_usage_error(self, args, *expected):
+        done = self.demfdm(*args)
+        self.assertEqual(done.returncode, 2, done.stderr)
+        for text in expected:
+            self.assertIn(text, done.stderr)
+        self.assertFalse(os.path.exists(self.out), "nothing may be created for a bad invocation")
+        return done
+
+    def mocks(self):
+        return ["--dem-cmd", CONFIG.mock_dem, "--fdm-cmd", CONFIG.mock_fdm, "--out", self.out]
+
+    def test_missing_scenario(self):
+        missing = os.path.join(self.tmp, "nope.toml")
+        self.check_usage_error(["run", missing, *self.mocks()], f"scenario error: {missing}: no such file")
+
+    def test_toml_syntax_error_names_file_line_and_column(self):
+        bad = self.write_scenario("[dem]\nparticle_count = 3\nfriction = = 0.5\n")
+        self.check_usage_error(["run", bad, *self.mocks()], f"scenario error: {bad}: invalid TOML", "line 3",
+                               "column")
+
+    def test_unknown_quick_key(self):
+        bad = self.write_scenario('[dem.column]\nparticle_count = 3\n[quick]\n"dem.column.particle_cuont" = 1\n')
+        self.check_usage_error(["run", bad, "--quick", *self.mocks()], bad, "'dem.column.particle_cuont'")
+        self.check_usage_error(["validate", bad, "--quick", "--dem-cmd", CONFIG.mock_dem, "--fdm-cmd",
+                                CONFIG.mock_fdm], "'dem.column.particle_cuont'")
+
+    def test_unknown_transport(self):
+        self.check_usage_error(["run", TINY, "--transport", "carrier-pigeon", *self.mocks()],
+                               "invalid choice: 'carrier-pigeon'")
+
+    def test_other_usage_errors(self):
+        self.check_usage_error(["run", TINY, "--io-timeout", "0", *self.mocks()], "--io-timeout")
+        self.check_usage_error(["run", TINY, "--dem-cmd", os.path.join(self.tmp, "no_such_program"),
+                                "--fdm-cmd", CONFIG.mock_fdm, "--out", self.out], "no such executable file")
+        self.check_usage_error(["run", TINY, "--bin-dir", self.tmp, "--out", self.out], "dem_server: not built")
+        self.check_usage_error(["run", TINY, "--dem-cmd", CONFIG.mock_dem], "--out")
+        self.check_usage_error([], "usage: demfdm")
+        self.check_usage_error(["resume", self.tmp], "has no scenario.toml and no session.token")
+        self.check_usage_error(["resume", os.path.join(self.tmp, "absent")], "no such directory")
+
+    def test_help_documents_everything(self):
+        done = self.demfdm("--help")
+        self.assertEqual(done.returncode, 0)
+        for text in ("run [SCENARIO.toml] --out DIR", "resume DIR", "validate SCENARIO.toml", "session.token",
+                     "exit codes", "--dem-cmd", "Ctrl-C"):
+            self.assertIn(text, done.stdout)
+        for sub in ("run", "resume", "validate"):
+            self.assertEqual(self.demfdm(sub, "--help").returncode, 0)
+
+
+class ServerValidationTest(ScratchTestCase):
+    """Our own servers (here fake_server.py linked as dem_server and fdm_server) validate before the launch."""
+
+    def test_valid_scenario_runs_with_our_own_servers(self):
+        bin_dir = self.fake_bin_dir()
+        done = self.demfdm("run", TINY, "--out", self.out, "--bin-dir", bin_dir, "--no-plots")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("[fdm] fake fdm: complete after cycle 20", done.stdout)
+        self.assertEqual(self.demfdm("validate", TINY, "--bin-dir", bin_dir, "--quick").returncode, 0)
+
+    def test_invalid_scenario_stops_before_launch_with_the_servers_message(self):
+        bin_dir = self.fake_bin_dir()
+        bad = self.write_scenario('[fake]\ninvalid = ["fdm"]\n')
+        for args in (["run", bad, "--out", self.out], ["validate", bad]):
+            done = self.demfdm(*args, "--bin-dir", bin_dir)
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertIn(f"scenario error: {bad}: key 'fake.invalid'", done.stderr)
+            self.assertIn("rejects the fdm side", done.stderr)
+            self.assertFalse(os.path.exists(self.out))
+        # A swapped FDM side is not asked.
+        done = self.demfdm("validate", bad, "--bin-dir", bin_dir, "--fdm-cmd", CONFIG.mock_fdm)
+        self.assertEqual(done.returncode, 0, done.stderr)
+
+    def test_server_without_validate_is_noted_and_run(self):
+        bin_dir = self.fake_bin_dir()
+        old = self.write_scenario("[fake]\nno_validate = true\n")
+        done = self.demfdm("run", old, "--out", self.out, "--bin-dir", bin_dir, "--no-plots")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("dem_server cannot validate scenarios", done.stderr)
+
+
+class ProgressRunTest(ScratchTestCase):
+    def test_progress_events_drive_the_display_and_other_lines_pass_through(self):
+        done = self.demfdm("run", TINY, "--out", self.out, "--dem-cmd", f"{FAKE} --role dem",
+                           "--fdm-cmd", f"{FAKE} --role fdm --cycles 100 --progress 5 --cycle-time 0.002",
+                           "--no-plots")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertNotIn('"event"', done.stdout)
+        self.assertIn("[fdm] fake fdm: complete after cycle 100", done.stdout)
+        plain = [line for line in done.stderr.splitlines() if line.startswith("demfdm: settlement")]
+        # Not a TTY: one line at the first event and one per 10 % (the run is far shorter than 10 s).
+        self.assertEqual(len(plain), 11, done.stderr)
+        self.assertIn("demfdm: done: settlement 5 mm of 5 mm (100.0 %), cycle 100", done.stderr)
+        with open(os.path.join(self.out, "fdm.log"), encoding="utf-8") as f:
+            log = f.read()
+        self.assertNotIn('"event"', log)
+        self.assertIn("fake fdm: complete", log)
+
+
+class ResumeTest(ScratchTestCase):
+    def test_resume_relaunches_the_pair_with_resume(self):
+        bin_dir = self.fake_bin_dir()
+        first = self.demfdm("run", TINY, "--quick", "--out", self.out, "--bin-dir", bin_dir,
+                            "--transport", "unix", "--io-timeout", "7", "--no-plots")
+        self.assertEqual(first.returncode, 0, first.stderr)
+        token_path = os.path.join(self.out, "session.token")
+        with open(token_path, encoding="utf-8") as f:
+            token = f.read()
+        with open(os.path.join(self.out, "scenario.toml"), encoding="utf-8") as f:
+            scene = f.read()
+        again = self.demfdm("resume", self.out, "--no-plots")
+        self.assertEqual(again.returncode, 0, again.stderr)
+        with open(token_path, encoding="utf-8") as f:
+            self.assertEqual(f.read(), token)
+        with open(os.path.join(self.out, "scenario.toml"), encoding="utf-8") as f:
+            self.assertEqual(f.read(), scene)
+        for role, address_option in (("dem", "--listen"), ("fdm", "--connect")):
+            with open(os.path.join(self.out, f"fake_{role}.argv.json"), encoding="utf-8") as f:
+                argv = json.load(f)
+            self.assertEqual(argv[-1], "--resume")
+            self.assertTrue(argv[argv.index(address_option) + 1].startswith("unix://"), argv)
+            self.assertEqual(argv[argv.index("--io-timeout") + 1], "7")
+            self.assertEqual(argv[argv.index("--scene") + 1], os.path.join(self.out, "scenario.toml"))
+            self.assertEqual(argv[argv.index("--token-file") + 1], token_path)
+            with open(os.path.join(self.out, f"{role}.log"), encoding="utf-8") as f:
+                self.assertIn("--- demfdm resume ---", f.read())
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--demfdm", required=True)
+    parser.add_argument("--mock-dem", required=True)
+    parser.add_argument("--mock-fdm", required=True)
+    parser.add_argument("--scratch", required=True)
+    known, rest = parser.parse_known_args()
+    vars(CONFIG).update(vars(known))
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
+
+
+if __name__ == "__main__":
+    main()
