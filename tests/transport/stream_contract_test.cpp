@@ -56,15 +56,8 @@ std::chrono::milliseconds since(Clock::time_point start) {
 template <typename Kind>
 class StreamContract : public ::testing::Test {};
 
-struct KindNames {
-  template <typename Kind>
-  static std::string GetName(int) {
-    return Kind::kName;
-  }
-};
-
 using StreamKinds = ::testing::Types<TcpKind, UnixKind>;
-TYPED_TEST_SUITE(StreamContract, StreamKinds, KindNames);
+TYPED_TEST_SUITE(StreamContract, StreamKinds);
 
 TYPED_TEST(StreamContract, FramesOfEverySizeArriveByteExactAndInOrder) {
   auto pair = open_pair<TypeParam>();

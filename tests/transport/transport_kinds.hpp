@@ -13,7 +13,6 @@
 namespace demfdm::protocol::transport_test {
 
 struct TcpKind {
-  static constexpr const char* kName = "Tcp";
   static Address listen_address() { return Address::parse("tcp://127.0.0.1:0"); }
   // A port that was free a moment ago (the kernel hands out ephemeral ports in turn, so it stays free).
   static Address free_address() {
@@ -25,7 +24,6 @@ struct TcpKind {
 };
 
 struct UnixKind {
-  static constexpr const char* kName = "Unix";
   static Address listen_address() { return free_address(); }
   // A fresh socket path in the temporary directory, unique per process and call.
   static Address free_address() {
