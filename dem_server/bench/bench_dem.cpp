@@ -5,9 +5,12 @@
 #include <benchmark/benchmark.h>
 
 #include <map>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include "demfdm/dem/model.hpp"
+#include "demfdm/dem/random_stream.hpp"
 #include "packing_file.hpp"
 
 namespace demfdm::dem::bench {
@@ -22,6 +25,7 @@ const Packing& packing(const std::string& name) {
 
 struct Variant {
   bool rotation = true, shear = true, rolling = false, viscous = true, energy = false, spatial_sort = true;
+  bool shuffled = false;  // add the balls in a random order (the packing files are already spatially ordered)
   double local_damping = 0.0;
 };
 
@@ -53,8 +57,16 @@ Model make_model(const Packing& p, int tiles, const Variant& v) {
   const double width = p.width * tiles;
   const double top = 2.0 * p.height;
   m.add_wall("box", {0.0, 0.0, width, width}, {top, 0.0, 0.0, top}, {{0u, 1u}, {1u, 2u}, {2u, 3u}});
+  std::vector<std::size_t> order(p.radius.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  if (v.shuffled) {
+    RandomStream random(5);
+    for (std::size_t i = order.size() - 1; i > 0; --i) {
+      std::swap(order[i], order[static_cast<std::size_t>(random.uniform() * static_cast<double>(i + 1))]);
+    }
+  }
   for (int t = 0; t < tiles; ++t) {
-    for (std::size_t i = 0; i < p.radius.size(); ++i) {
+    for (std::size_t i : order) {
       const std::uint32_t id = m.add_ball(p.x[i] + t * p.width, p.y[i], p.radius[i]);
       BallState& b = m.balls();
       b.vx[id] = p.vx[i];
@@ -88,7 +100,10 @@ void BM_Pack20k_Rolling(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1,
 void BM_Pack20k_NoViscous(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {.viscous = false}, 500); }
 void BM_Pack20k_Energy(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {.energy = true}, 500); }
 void BM_Pack20k_LocalDamping(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {.local_damping = 0.7}, 500); }
-void BM_Pack20k_NoSpatialSort(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {.spatial_sort = false}, 500); }
+void BM_Pack20k_Shuffled(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {.shuffled = true}, 500); }
+void BM_Pack20k_ShuffledNoSpatialSort(benchmark::State& s) {
+  run_bench(s, "pack20k.txt.gz", 1, {.spatial_sort = false, .shuffled = true}, 500);
+}
 
 BENCHMARK(BM_Pack5k)->Iterations(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k)->Iterations(10000)->Unit(benchmark::kMillisecond);
@@ -99,7 +114,8 @@ BENCHMARK(BM_Pack20k_Rolling)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_NoViscous)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_Energy)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_LocalDamping)->Iterations(3000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Pack20k_NoSpatialSort)->Iterations(3000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Pack20k_Shuffled)->Iterations(3000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Pack20k_ShuffledNoSpatialSort)->Iterations(3000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace demfdm::dem::bench

@@ -56,6 +56,20 @@ CouplingInterface::CouplingInterface(Model& model, const InterfaceGeometry& g, s
   boundary_ = g.segment_boundary;
 }
 
+CouplingInterface::CouplingInterface(Model& model, std::size_t existing_group,
+                                     std::vector<InterfaceBoundary> segment_boundary)
+    : model_(model), group_(existing_group), boundary_(std::move(segment_boundary)) {
+  if (existing_group >= model.walls().groups.size()) {
+    throw std::invalid_argument(fmt::format("interface: wall group {} does not exist", existing_group));
+  }
+  const WallGroup& g = model.walls().groups[existing_group];
+  if (g.segments.size() != boundary_.size()) {
+    throw std::invalid_argument(fmt::format("interface: group '{}' has {} segments, {} kinds given", g.name,
+                                            g.segments.size(), boundary_.size()));
+  }
+  node_count_ = g.nodes.size();
+}
+
 void CouplingInterface::set_node_velocities(std::span<const double> vx, std::span<const double> vy) {
   if (vx.size() != node_count_ || vy.size() != node_count_) {
     throw std::invalid_argument(fmt::format("interface: {} / {} velocities for {} nodes", vx.size(), vy.size(),

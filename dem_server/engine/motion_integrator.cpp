@@ -29,16 +29,22 @@ void integrate(BallState& balls, double gx, double gy, double alpha, double dt, 
   const double* y0 = list.y_at_build.data();
   double worst = 0.0, check = 0.0, damping = 0.0, body = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double m = mass[i];
-    const double force_x = fx[i] + m * gx, force_y = fy[i] + m * gy;
     const double vx0 = vx[i], vy0 = vy[i];
-    double damp_x = 0.0, damp_y = 0.0;
-    if constexpr (Damping) {
-      damp_x = -alpha * std::fabs(force_x) * sign_of(vx0);
-      damp_y = -alpha * std::fabs(force_y) * sign_of(vy0);
+    double vx1, vy1, m = 0.0, damp_x = 0.0, damp_y = 0.0;
+    if constexpr (Damping || Energy) {
+      m = mass[i];
+      const double force_x = fx[i] + m * gx, force_y = fy[i] + m * gy;
+      if constexpr (Damping) {
+        damp_x = -alpha * std::fabs(force_x) * sign_of(vx0);
+        damp_y = -alpha * std::fabs(force_y) * sign_of(vy0);
+      }
+      vx1 = vx0 + (force_x + damp_x) * inv_mass[i] * dt;
+      vy1 = vy0 + (force_y + damp_y) * inv_mass[i] * dt;
+    } else {
+      // Undamped: a = F / m + g, without reading the mass array (less memory traffic on large models).
+      vx1 = vx0 + (fx[i] * inv_mass[i] + gx) * dt;
+      vy1 = vy0 + (fy[i] * inv_mass[i] + gy) * dt;
     }
-    const double vx1 = vx0 + (force_x + damp_x) * inv_mass[i] * dt;
-    const double vy1 = vy0 + (force_y + damp_y) * inv_mass[i] * dt;
     if constexpr (Energy) {
       const double mean_x = 0.5 * (vx0 + vx1), mean_y = 0.5 * (vy0 + vy1);
       damping -= (damp_x * mean_x + damp_y * mean_y) * dt;

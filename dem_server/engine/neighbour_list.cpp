@@ -19,6 +19,10 @@ struct CellGrid {
     const double c = std::floor((y - y0) / cell);
     return c <= 0.0 ? 0 : std::min(ny - 1, static_cast<std::size_t>(c));
   }
+  // Cells are numbered along the shorter side first, so balls in neighbouring cells stay close in memory
+  // (a wide box numbered row by row would put the next row of cells a whole box width away).
+  bool column_major() const { return nx > ny; }
+  std::size_t index(std::size_t cx, std::size_t cy) const { return column_major() ? cx * ny + cy : cy * nx + cx; }
 };
 
 CellGrid make_grid(const BallState& balls, double cell, std::size_t max_cells) {
@@ -59,7 +63,7 @@ void bin_balls(const BallState& balls, const CellGrid& grid, std::vector<std::ui
   start.assign(cells + 1, 0);
   std::vector<std::uint32_t> cell_of(balls.size());
   for (std::size_t i = 0; i < balls.size(); ++i) {
-    cell_of[i] = static_cast<std::uint32_t>(grid.row(balls.y[i]) * grid.nx + grid.column(balls.x[i]));
+    cell_of[i] = static_cast<std::uint32_t>(grid.index(grid.column(balls.x[i]), grid.row(balls.y[i])));
     ++start[cell_of[i] + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
@@ -105,16 +109,21 @@ void build_neighbour_list(const BallState& balls, const WallSystem& walls, Neigh
   };
   // Half stencil: same cell (later balls), then east, north-west, north, north-east.
   constexpr int kStencil[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
-  for (std::size_t cy = 0; cy < grid.ny; ++cy) {
-    for (std::size_t cx = 0; cx < grid.nx; ++cx) {
-      const std::size_t c = cy * grid.nx + cx;
+  // Cells in index order (the order balls are sorted in), so pairs are generated with local memory access.
+  const std::size_t major = grid.column_major() ? grid.nx : grid.ny;
+  const std::size_t minor = grid.column_major() ? grid.ny : grid.nx;
+  for (std::size_t outer = 0; outer < major; ++outer) {
+    for (std::size_t inner = 0; inner < minor; ++inner) {
+      const std::size_t cx = grid.column_major() ? outer : inner;
+      const std::size_t cy = grid.column_major() ? inner : outer;
+      const std::size_t c = grid.index(cx, cy);
       for (std::uint32_t a = start[c]; a < start[c + 1]; ++a) {
         const std::uint32_t i = sorted[a];
         for (std::uint32_t b = a + 1; b < start[c + 1]; ++b) consider(i, sorted[b]);
         for (const auto& offset : kStencil) {
           const long nxc = static_cast<long>(cx) + offset[0], nyc = static_cast<long>(cy) + offset[1];
           if (nxc < 0 || nyc < 0 || nxc >= static_cast<long>(grid.nx) || nyc >= static_cast<long>(grid.ny)) continue;
-          const std::size_t d = static_cast<std::size_t>(nyc) * grid.nx + static_cast<std::size_t>(nxc);
+          const std::size_t d = grid.index(static_cast<std::size_t>(nxc), static_cast<std::size_t>(nyc));
           for (std::uint32_t b = start[d]; b < start[d + 1]; ++b) consider(i, sorted[b]);
         }
       }
@@ -138,7 +147,7 @@ void build_neighbour_list(const BallState& balls, const WallSystem& walls, Neigh
     const std::size_t r0 = grid.row(loy), r1 = grid.row(hiy);
     for (std::size_t cy = r0; cy <= r1; ++cy) {
       for (std::size_t cx = c0; cx <= c1; ++cx) {
-        const std::size_t c = cy * grid.nx + cx;
+        const std::size_t c = grid.index(cx, cy);
         for (std::uint32_t a = start[c]; a < start[c + 1]; ++a) {
           const std::uint32_t i = sorted[a];
           const double reach = balls.radius[i] + skin;

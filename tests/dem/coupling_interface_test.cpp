@@ -2,6 +2,7 @@
 // node stiffness and summary; a column deposited in the interface's bore; bad geometry rejected.
 #include <cmath>
 #include <numeric>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -143,6 +144,38 @@ TEST(CouplingInterface, NodeVelocitiesMoveThePlateAndItsReactionIsReported) {
   iface.reset_node_positions(g.node_x, g.node_y);
   const WallSystem& w = m.walls();
   EXPECT_DOUBLE_EQ(w.nodes.y[w.groups[iface.wall_group()].nodes[plate_a]], g.node_y[plate_a]);
+}
+
+// A coupled run checkpointed mid-way and re-attached continues bitwise identically.
+TEST(CouplingInterface, CheckpointedCoupledRunContinuesBitwise) {
+  Model m(column_settings(), {testing::gravel(0.5)}, {testing::steel(0.3)});
+  CouplingInterface iface(m, bore());
+  RandomStream random(4);
+  generate_column_in_interface(m, iface, column_spec(), random);
+  const double dt = 0.5 * iface.critical_timestep();
+  std::vector<double> vx(iface.node_count(), 0.0), vy(iface.node_count(), 0.0);
+  for (std::size_t k = 0; k < 7; ++k) vx[k] = 0.01;  // the left side moves in a little
+  const auto drive = [&](CouplingInterface& i, int cycles) {
+    for (int c = 0; c < cycles; ++c) {
+      i.set_node_velocities(vx, vy);
+      i.step(dt);
+    }
+  };
+  drive(iface, 300);
+  std::stringstream file;
+  m.save(file);
+  drive(iface, 500);
+  Model restored = Model::load(file);
+  CouplingInterface again(restored, iface.wall_group(), iface.segment_boundary());
+  drive(again, 500);
+  std::vector<double> fx1, fy1, m1, fx2, fy2, m2;
+  iface.segment_loads(fx1, fy1, m1);
+  again.segment_loads(fx2, fy2, m2);
+  EXPECT_EQ(fx1, fx2);
+  EXPECT_EQ(fy1, fy2);
+  EXPECT_EQ(m1, m2);
+  EXPECT_EQ(m.balls().x, restored.balls().x);
+  EXPECT_EQ(m.balls().omega, restored.balls().omega);
 }
 
 TEST(CouplingInterface, BadGeometryIsRejected) {

@@ -47,6 +47,10 @@ class CouplingInterface {
   CouplingInterface(Model& model, const InterfaceGeometry& geometry, std::uint8_t wall_material = 0,
                     const std::string& name = "interface");
 
+  // Re-attaches to an interface group already in `model` (after Model::load from a checkpoint): the group index
+  // and the segment kinds saved by the caller. Throws std::invalid_argument if they do not fit the group.
+  CouplingInterface(Model& model, std::size_t existing_group, std::vector<InterfaceBoundary> segment_boundary);
+
   std::size_t node_count() const { return node_count_; }
   std::size_t segment_count() const { return boundary_.size(); }
   std::size_t wall_group() const { return group_; }
