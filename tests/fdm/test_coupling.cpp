@@ -120,5 +120,24 @@ TEST(coupling, lateral_pressure_through_interface_forces_gives_one_dimensional_c
               lambda * p / constrained * (B - b));
 }
 
+TEST(coupling, extra_stiffness_rescales_masses_without_a_zone_pass) {
+  const UnitCellMesh mesh = make_unit_cell_mesh({.column_half_width = 0.05, .cell_half_width = 0.15, .height = 0.4,
+                                                 .column_length = 0.4, .zones_across = 4, .zones_along_column = 8});
+  FdmModel m = make_model(mesh.grid);
+  assign_elastic(m, all_zones(m), {4.0e6, 1.0e6}, 1700.0);
+  apply_unit_cell_boundaries(m, mesh, 0.0);
+  constexpr double dt = 2.0e-5;
+  step_coupled(m, dt);
+  const std::int32_t node = mesh.interface_nodes[3];
+  const double zone_part = m.stiffness_row_sum[node];
+  EXPECT_DOUBLE_EQ(m.nodes.mass[node], 0.25 * zone_part * dt * dt);
+  const std::int64_t computed_at = m.masses_computed_at;
+  set_interface_stiffness(m, {node}, {5.0 * zone_part});
+  step_coupled(m, dt);
+  EXPECT_EQ(m.masses_computed_at, computed_at);  // no full recomputation
+  EXPECT_DOUBLE_EQ(m.nodes.mass[node], 0.25 * (zone_part + 5.0 * zone_part) * dt * dt);
+  EXPECT_EQ(m.nodes.mass[mesh.interface_nodes[4]], 0.25 * m.stiffness_row_sum[mesh.interface_nodes[4]] * dt * dt);
+}
+
 }  // namespace
 }  // namespace demfdm::fdm

@@ -124,7 +124,7 @@ void set_extra_stiffness(FdmModel& m, std::int32_t node, double stiffness) {
   if (!(stiffness >= 0.0) || !std::isfinite(stiffness)) throw std::invalid_argument("extra stiffness must be >= 0");
   if (m.nodes.extra_stiffness[node] != stiffness) {
     m.nodes.extra_stiffness[node] = stiffness;
-    m.masses_stale = true;
+    m.extra_stiffness_stale = true;
   }
 }
 

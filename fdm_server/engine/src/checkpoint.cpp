@@ -13,7 +13,7 @@ namespace demfdm::fdm {
 namespace {
 
 constexpr char kMagic[16] = "demfdm-fdm-ckpt";
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;
 constexpr std::uint64_t kMaxEntries = 1ull << 32;
 
 class Writer {
@@ -97,6 +97,8 @@ void write_checkpoint(const FdmModel& m, std::ostream& out) {
   w.value(static_cast<std::uint8_t>(m.masses_stale));
   w.value(static_cast<std::uint8_t>(m.coupling_forces_active));
   w.value(m.motion_limit);
+  w.value(static_cast<std::uint8_t>(m.extra_stiffness_stale));
+  w.array(m.stiffness_row_sum);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
 
@@ -148,6 +150,13 @@ FdmModel read_checkpoint(std::istream& in) {
   m.masses_stale = r.value<std::uint8_t>() != 0;
   m.coupling_forces_active = r.value<std::uint8_t>() != 0;
   m.motion_limit = r.value<double>();
+  m.extra_stiffness_stale = r.value<std::uint8_t>() != 0;
+  {
+    std::vector<double> row_sum;
+    r.array(row_sum, UINT64_MAX, "stiffness row sums");
+    if (!row_sum.empty() && row_sum.size() != nn) throw std::runtime_error("checkpoint: stiffness row sums do not match the grid");
+    m.stiffness_row_sum = std::move(row_sum);
+  }
   // Cross-references must be in range before anything steps.
   for (std::uint64_t k = 0; k < nz; ++k) {
     const auto model = static_cast<std::uint8_t>(z.model[k]);

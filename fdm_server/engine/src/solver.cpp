@@ -94,7 +94,6 @@ void stiffness_row_sums(const FdmModel& m, std::vector<double>& row_sum, std::ve
       }
     }
   }
-  for (std::size_t i = 0; i < n; ++i) row_sum[i] += m.nodes.extra_stiffness[i];
 }
 
 [[noreturn]] void throw_inverted(const FdmModel& m, std::int32_t z, double twice_area) {
@@ -325,21 +324,20 @@ double critical_time_step(const FdmModel& model) {
   stiffness_row_sums(model, row_sum, physical, min_edge);
   double dt = INFINITY;
   for (std::size_t i = 0; i < row_sum.size(); ++i) {
-    if (row_sum[i] > 0.0) dt = std::min(dt, 2.0 * std::sqrt(physical[i] / row_sum[i]));
+    const double stiffness = row_sum[i] + model.nodes.extra_stiffness[i];
+    if (stiffness > 0.0) dt = std::min(dt, 2.0 * std::sqrt(physical[i] / stiffness));
   }
   return dt;
 }
 
-void compute_masses(FdmModel& m) {
-  if (m.derived_stale) rebuild_derived(m);
-  std::vector<double> row_sum;
-  double min_edge = 0.0;
-  stiffness_row_sums(m, row_sum, m.nodes.gravity_mass, min_edge);
-  const std::size_t n = row_sum.size();
+void apply_mass_scaling(FdmModel& m) {
+  const std::size_t n = m.stiffness_row_sum.size();
+  const double* zone_part = m.stiffness_row_sum.data();
+  const double* extra = m.nodes.extra_stiffness.data();
   switch (m.settings.time_step_mode) {
     case TimeStepMode::static_relaxation:
       m.time_step = 1.0;
-      for (std::size_t i = 0; i < n; ++i) m.nodes.mass[i] = 0.25 * row_sum[i];
+      for (std::size_t i = 0; i < n; ++i) m.nodes.mass[i] = 0.25 * (zone_part[i] + extra[i]);
       break;
     case TimeStepMode::imposed: {
       const double dt = m.settings.imposed_time_step;
@@ -347,19 +345,28 @@ void compute_masses(FdmModel& m) {
         throw std::invalid_argument("fdm: imposed time step must be finite and > 0");
       }
       m.time_step = dt;
-      for (std::size_t i = 0; i < n; ++i) m.nodes.mass[i] = 0.25 * row_sum[i] * dt * dt;
+      for (std::size_t i = 0; i < n; ++i) m.nodes.mass[i] = 0.25 * (zone_part[i] + extra[i]) * dt * dt;
       break;
     }
     case TimeStepMode::dynamic: {
       double dt = INFINITY;
       for (std::size_t i = 0; i < n; ++i) {
         m.nodes.mass[i] = m.nodes.gravity_mass[i];
-        if (row_sum[i] > 0.0) dt = std::min(dt, 2.0 * std::sqrt(m.nodes.gravity_mass[i] / row_sum[i]));
+        const double stiffness = zone_part[i] + extra[i];
+        if (stiffness > 0.0) dt = std::min(dt, 2.0 * std::sqrt(m.nodes.gravity_mass[i] / stiffness));
       }
       m.time_step = m.settings.dynamic_safety * dt;
       break;
     }
   }
+  m.extra_stiffness_stale = false;
+}
+
+void compute_masses(FdmModel& m) {
+  if (m.derived_stale) rebuild_derived(m);
+  double min_edge = 0.0;
+  stiffness_row_sums(m, m.stiffness_row_sum, m.nodes.gravity_mass, min_edge);
+  apply_mass_scaling(m);
   m.motion_limit = 0.25 * min_edge;
   m.masses_computed_at = m.cycle;
   m.masses_stale = false;
@@ -372,6 +379,8 @@ void step(FdmModel& m) {
   if (m.masses_stale ||
       (variable_stiffness && m.cycle - m.masses_computed_at >= std::max<std::int32_t>(1, m.settings.mass_update_interval))) {
     compute_masses(m);
+  } else if (m.extra_stiffness_stale) {
+    apply_mass_scaling(m);  // only the coupling stiffness changed: O(nodes), no pass over the zones
   }
   const double dt = m.time_step;
   std::fill(m.nodes.fx.begin(), m.nodes.fx.end(), 0.0);

@@ -34,8 +34,8 @@ void add_nodal_load(FdmModel& model, std::int32_t node, double fx, double fy);
 
 // Coupling forces (N/m) for the next cycle only: accumulated here, added by the next step() and then cleared.
 void add_coupling_force(FdmModel& model, std::int32_t node, double fx, double fy);
-// Extra stiffness (N/m per m) at a node for the mass scaling (coupling: the DEM contacts' stiffness). Marks
-// the masses for recomputation at the next step.
+// Extra stiffness (N/m per m) at a node for the mass scaling (coupling: the DEM contacts' stiffness). The
+// next step() rescales the masses from the stored zone stiffness plus this (O(nodes), no pass over zones).
 void set_extra_stiffness(FdmModel& model, std::int32_t node, double stiffness);
 
 }  // namespace demfdm::fdm

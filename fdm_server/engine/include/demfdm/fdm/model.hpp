@@ -96,6 +96,8 @@ struct FdmModel {
   double time_step = 1.0;               // dt of the last cycle
   std::int64_t masses_computed_at = -1; // cycle of the last mass computation, -1: never
   bool masses_stale = true;             // set by anything that changes stiffness, geometry or settings
+  bool extra_stiffness_stale = false;   // only extra_stiffness changed: masses from the stored row sums
+  std::vector<double> stiffness_row_sum;  // zones' part of the mass-scaling stiffness S_i, last computed
   bool coupling_forces_active = false;  // coupling_fx/fy are added (and cleared) by the node update
   double motion_limit = 0.0;            // m; a node moving more than this in one cycle is unstable
 

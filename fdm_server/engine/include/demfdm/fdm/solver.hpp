@@ -52,6 +52,10 @@ SolveResult solve(FdmModel& model, const SolveOptions& options = {});
 // The volumetric averaging of the mixed discretization only softens K (Jensen), so the bound still holds.
 void compute_masses(FdmModel& model);
 
+// Masses and dt from the stored zone row sums (model.stiffness_row_sum) plus the current extra stiffness;
+// what step() does when only the coupling stiffness changed since the last compute_masses().
+void apply_mass_scaling(FdmModel& model);
+
 // Largest stable dt with physical masses (before the safety factor), from the same bound.
 double critical_time_step(const FdmModel& model);
 
