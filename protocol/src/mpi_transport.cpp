@@ -29,25 +29,23 @@ void finalize_mpi_at_exit() {
   if (!finalized) MPI_Finalize();
 }
 
-// Waiting without a blocking MPI call: a few yields first (a reply that is already on its way costs no
-// sleep), then sleeps doubling from 10 us to 200 us, so a silent peer costs little CPU and a time-out
-// fires within a fraction of a millisecond of its deadline.
+// Waiting without a blocking MPI call. For the first millisecond the caller polls without pause: a reply
+// on its way arrives within that, and a message above the eager limit needs the sender to keep calling
+// into MPI (MPI_Test) to move on, so sleeping (or yielding the CPU to another process) there would add
+// to every cycle. After that, sleeps doubling from 10 us to 100 us, so a silent peer costs little CPU
+// and a time-out fires within a fraction of a millisecond of its deadline.
 class PollPause {
  public:
   void wait(Clock::time_point deadline) {
-    if (spins_ < 64) {
-      ++spins_;
-      std::this_thread::yield();
-      return;
-    }
     const auto now = Clock::now();
     if (now >= deadline) return;
+    if (now - start_ < std::chrono::milliseconds(1)) return;
     std::this_thread::sleep_for(std::min<Clock::duration>(pause_, deadline - now));
-    pause_ = std::min(pause_ * 2, std::chrono::microseconds(200));
+    pause_ = std::min(pause_ * 2, std::chrono::microseconds(100));
   }
 
  private:
-  int spins_ = 0;
+  Clock::time_point start_ = Clock::now();
   std::chrono::microseconds pause_{10};
 };
 

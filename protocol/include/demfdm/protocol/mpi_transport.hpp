@@ -17,8 +17,8 @@ namespace demfdm::protocol {
 // leak into a later one; both sides must open their transports in the same order.
 //
 // MPI is initialised on first use (MPI_Init_thread, MPI_THREAD_SERIALIZED) and finalised at process exit,
-// so a TCP or Unix run never touches MPI. Waiting is MPI_Iprobe/MPI_Test polling with a short sleep
-// back-off (at most 200 us) up to the deadline: MPI has no receive with a time-out.
+// so a TCP or Unix run never touches MPI. Waiting is MPI_Iprobe/MPI_Test polling up to the deadline (MPI
+// has no receive with a time-out): busy for the first millisecond, then sleeps of at most 100 us.
 class MpiTransport final : public Transport {
  public:
   MpiTransport(int peer_rank, int tag, const TransportOptions& options, std::string description);
