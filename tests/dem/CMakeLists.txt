@@ -4,3 +4,5 @@ add_executable(dem_tests ${demfdm_dem_test_sources})
 target_link_libraries(dem_tests PRIVATE demfdm_dem demfdm_dem_runner GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60)
+# The shipped scenes are run by scene_files_test.cpp.
+target_compile_definitions(dem_tests PRIVATE DEMFDM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")

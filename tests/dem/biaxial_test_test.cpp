@@ -1,5 +1,5 @@
 // Servo-controlled biaxial test on a few hundred disks: the confining stress is held, and the peak friction
-// angle rises with the contact friction coefficient (Rothenburg & Bathurst 1989-type behaviour of disk assemblies).
+// angle and the dilatancy rise with the contact friction coefficient.
 #include <cmath>
 #include <cstdio>
 
