@@ -84,6 +84,9 @@ fdm::Grid read_grid(const ScenarioTable& fdm_table) {
     const auto r = read_blocks(g, "radial_blocks");
     if (!(r.front() > 0.0)) fail(g, "radial_blocks", number(r.front()), "the inner radius must be > 0");
     const auto nt = g.integer("tangential_zones", IntegerRange::closed(1, 10000));
+    if (static_cast<std::int64_t>(r.size() - 1) * nt > 4'000'000) {
+      fail(g, "tangential_zones", std::to_string(nt), "at most 4e6 zones in all");
+    }
     return fdm::make_quarter_annulus(r, static_cast<std::int32_t>(nt));
   }
   fdm::UnitCellGeometry u;
@@ -97,6 +100,9 @@ fdm::Grid read_grid(const ScenarioTable& fdm_table) {
   u.along_ratio = g.real("along_ratio", 1.0, RealRange::closed(0.2, 5.0));
   u.zones_below_tip = static_cast<std::int32_t>(g.integer("zones_below_tip", 10, IntegerRange::closed(1, 10000)));
   u.zones_under_column = static_cast<std::int32_t>(g.integer("zones_under_column", 4, IntegerRange::closed(1, 10000)));
+  const std::int64_t total = static_cast<std::int64_t>(u.zones_across + u.zones_under_column) *
+                             (u.zones_along_column + u.zones_below_tip);
+  if (total > 4'000'000) fail(g, "zones_across", std::to_string(u.zones_across), "at most 4e6 zones in all");
   return fdm::make_unit_cell_mesh(u).grid;
 }
 
