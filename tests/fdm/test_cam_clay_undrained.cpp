@@ -51,6 +51,23 @@ TEST(cam_clay, kernel_follows_undrained_stress_path_to_critical_state) {
   EXPECT_NEAR(v, kV0, 1e-15);
 }
 
+TEST(cam_clay, large_increments_stay_on_the_closed_form_path) {
+  // The return is implicit and the volumetric parts are integrated exactly, so even 1 % strain increments
+  // (far beyond an explicit cycle's) land on the undrained path; whether Newton or the bracketed fallback
+  // solved the return does not matter.
+  for (const double increment : {1.0e-3, 1.0e-2, 5.0e-2}) {
+    double sxx = -kP0, syy = -kP0, szz = -kP0, sxy = 0.0, pc = kP0, v = kV0;
+    for (int k = 0; k < static_cast<int>(0.3 / increment); ++k) {
+      cam_clay_stress_increment(sxx, syy, szz, sxy, pc, v, 0.5 * increment, -0.5 * increment, 0.3 * increment, clay());
+      const StressTensor s{sxx, syy, szz, sxy};
+      const double p = mean_stress(s);
+      EXPECT_NEAR(deviatoric_stress(s) / kP0, closed_form_q(p) / kP0, 1e-8) << "increment " << increment;
+      // On the yield surface after every plastic step.
+      EXPECT_NEAR((deviatoric_stress(s) * deviatoric_stress(s) + kM * kM * p * (p - pc)) / (kP0 * kP0), 0.0, 1e-10);
+    }
+  }
+}
+
 TEST(cam_clay, undrained_plane_strain_element_through_engine) {
   // 2 x 2 zones, 1 m square, undrained through the pore-fluid stiffness K_w / n (water 2.2 GPa, n = 0.55).
   FdmModel m = make_model(make_rectangular_grid(graded_lines(0.0, 1.0, 2, 1.0), graded_lines(0.0, 1.0, 2, 1.0)));
