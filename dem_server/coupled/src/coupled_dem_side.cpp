@@ -34,7 +34,7 @@ CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root) {
       static_cast<std::uint64_t>(column.integer("max_settle_cycles", 20000, IntegerRange::at_least(1)));
   d.max_balls = static_cast<std::uint64_t>(column.integer("max_balls", 200000, IntegerRange::closed(1, 2000000)));
   d.gradation = s.common.gradation;
-  s.overfill = column.real("overfill", 0.03, RealRange::closed(0.0, 0.5));
+  s.overfill = column.real("overfill", 0.02, RealRange::closed(0.0, 0.5));
   s.history_interval = static_cast<std::uint64_t>(column.integer("history_interval", 100, IntegerRange::closed(1, 1000000)));
   root.finish();
   return s;
@@ -59,10 +59,10 @@ friction = 0.3
 radius_min = 0.5e-3
 radius_max = 0.75e-3
 [dem.column]
-layers = 2
+layers = 4
 porosity = 0.2
-tamp_stress = 0.0
-tamp_cycles = 0
+tamp_stress = 20.0e3
+tamp_cycles = 500
 settle_ratio = 5.0e-2
 max_settle_cycles = 1500
 )";
@@ -99,49 +99,29 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
   interface_->bounding_box(x0, x1, y0, y1);
   dem::LayeredDeposition spec = scene_.deposition;
   const double r_min = dem::smallest_radius(spec.gradation);
-  const double r_max = dem::largest_radius(spec.gradation);
-  spec.height = y1 - y0 + 0.5 * r_max;  // a little over-full, so the trimmed top is flush with the plate
   // Deposit a slightly over-full column with the loading plate lifted out of the way (the upper layers are
-  // dropped from above the bore's top), then bring the plate down onto it and on to its place, compacting the
-  // top as a final tamp does: the column starts in contact with the footing.
-  std::vector<double> plate_y = d.node_y;
-  std::vector<std::uint32_t> plate_nodes;
+  // dropped from above the bore's top), trim it at the plate's level, put the plate back and let it settle.
+  // Balls reaching above the plate by at most 2 % of the smallest radius stay and touch it (an overlap ratio
+  // far below the instability limit); what the column settles after trimming is a seating gap that the
+  // footing closes in the first steps of loading, as in a laboratory cell.
+  std::vector<double> lifted_y = d.node_y;
   for (std::size_t j = 0; j < d.segment_count(); ++j) {
     if (d.segment_boundary[j] != protocol::BoundaryKind::kLoadingPlate) continue;
-    plate_nodes.push_back(d.segment_a[j]);
-    plate_nodes.push_back(d.segment_b[j]);
+    lifted_y[d.segment_a[j]] = y1 + 2.0 * (y1 - y0);
+    lifted_y[d.segment_b[j]] = y1 + 2.0 * (y1 - y0);
   }
-  auto place_plate = [&](double y) {
-    for (auto p : plate_nodes) plate_y[p] = y;
-    interface_->reset_node_positions(d.node_x, plate_y);
-  };
-  auto column_top = [&] {
-    double t = y0;
-    const auto& b = model_->balls();
-    for (std::size_t i = 0; i < b.size(); ++i) t = std::max(t, b.y[i] + b.radius[i]);
-    return t;
-  };
   spec.height = (y1 - y0) * (1.0 + scene_.overfill);
-  place_plate(y1 + 2.0 * (y1 - y0));
+  interface_->reset_node_positions(d.node_x, lifted_y);
   dem::generate_column_in_interface(*model_, *interface_, spec, *random_);
-  double plate = std::max(column_top(), y1);
-  place_plate(plate);
-  const std::size_t n = d.node_count();
-  std::vector<double> vx(n, 0.0), vy(n, 0.0);
-  const double dt = interface_->critical_timestep();
-  const double speed = 0.02 * r_min / dt;  // 2 % of the smallest radius per cycle
-  for (auto p : plate_nodes) vy[p] = -speed;
-  interface_->set_node_velocities(vx, vy);
-  while (plate > y1) {
-    const double step = std::min(dt, (plate - y1) / speed);
-    interface_->step(step);
-    plate -= speed * step;
+  {
+    const double level = y1 + 0.02 * r_min;
+    const auto& b = model_->balls();
+    std::vector<char> keep(b.size(), 1);
+    for (std::size_t i = 0; i < b.size(); ++i) keep[i] = b.y[i] + b.radius[i] <= level ? 1 : 0;
+    model_->remove_balls(keep);
   }
-  place_plate(y1);
-  std::fill(vy.begin(), vy.end(), 0.0);
-  interface_->set_node_velocities(vx, vy);
+  interface_->reset_node_positions(d.node_x, d.node_y);
   model_->settle(spec.settle_ratio, spec.max_settle_cycles);
-  (void)r_max;
   output_ = std::make_unique<dem_server::DemOutput>(
       out_dir_, scenario_,
       std::vector<std::string>{"cycle", "time", "wall_force_x", "wall_force_y", "plate_reaction_y", "kinetic_energy",
@@ -149,7 +129,9 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
   output_->write_snapshot(*model_);
   protocol::InterfaceAck ack;
   ack.particle_count = static_cast<std::uint32_t>(model_->balls().size());
-  ack.critical_time_step = interface_->critical_timestep();
+  // The FDM side keeps this step for the whole run while contacts (and so the stiffness around each ball)
+  // grow under loading: report half the present critical step as the margin for that.
+  ack.critical_time_step = 0.5 * interface_->critical_timestep();
   return ack;
 }
 

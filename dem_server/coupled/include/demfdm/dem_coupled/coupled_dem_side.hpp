@@ -23,7 +23,7 @@ struct CoupledDemScene {
   dem_server::DemSceneCommon common;
   dem::LayeredDeposition deposition;  // bore geometry is taken from the interface
   std::uint64_t history_interval = 100;
-  double overfill = 0.03;  // column deposited this fraction taller than its bore, then pressed down by the plate
+  double overfill = 0.02;  // column deposited this fraction taller than its bore, then trimmed to the plate
 };
 CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root);
 
