@@ -14,7 +14,7 @@ namespace {
 
 using namespace demfdm::fdm;
 
-enum class Material { elastic, mohr_coulomb_strong, mohr_coulomb_yielding };
+enum class Material { elastic, mohr_coulomb_strong, mohr_coulomb_yielding, cam_clay_undrained };
 
 struct Options {
   Material material = Material::elastic;
@@ -38,6 +38,13 @@ FdmModel make_block(std::int32_t n, const Options& o) {
       break;
     case Material::mohr_coulomb_yielding:
       assign_mohr_coulomb(m, zones, {1.0e7, 3.0e6, 2.0e3, 0.0, 0.0, 0.0}, 1800.0);
+      break;
+    case Material::cam_clay_undrained:
+      // Normally consolidated at 100 kPa: every sub-triangle yields from the first cycle on.
+      assign_cam_clay(m, zones, {0.2, 0.04, 0.9, 0.3, 1.0}, 1700.0);
+      set_pore_fluid(m, zones, 4.0e9);
+      set_zone_stress(m, zones, -1.0e5, -1.0e5, -1.0e5, 0.0);
+      set_cam_clay_state(m, zones, 1.0, 0.0, 1.2);
       break;
   }
   if (o.pore_fluid) set_pore_fluid(m, zones, 1.0e8);
@@ -78,6 +85,7 @@ void run(benchmark::State& state, const Options& o) {
 void BM_elastic(benchmark::State& s) { run(s, {}); }
 void BM_mohr_coulomb_yielding(benchmark::State& s) { run(s, {.material = Material::mohr_coulomb_yielding}); }
 void BM_mohr_coulomb_never_yielding(benchmark::State& s) { run(s, {.material = Material::mohr_coulomb_strong}); }
+void BM_cam_clay_undrained(benchmark::State& s) { run(s, {.material = Material::cam_clay_undrained}); }
 void BM_elastic_gravity(benchmark::State& s) { run(s, {.gravity = true}); }
 void BM_elastic_pore_fluid(benchmark::State& s) { run(s, {.pore_fluid = true}); }
 void BM_elastic_large_strain(benchmark::State& s) { run(s, {.large_strain = true}); }
@@ -87,6 +95,7 @@ void BM_elastic_histories(benchmark::State& s) { run(s, {.histories = true}); }
 BENCHMARK(BM_elastic)->Arg(45)->Arg(142)->Arg(447)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_mohr_coulomb_yielding)->Arg(45)->Arg(142)->Arg(447)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_mohr_coulomb_never_yielding)->Arg(142)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cam_clay_undrained)->Arg(142)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_elastic_gravity)->Arg(142)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_elastic_pore_fluid)->Arg(142)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_elastic_large_strain)->Arg(142)->Unit(benchmark::kMicrosecond);

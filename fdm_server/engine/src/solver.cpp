@@ -457,13 +457,30 @@ double unbalanced_force_ratio(const FdmModel& m, RatioKind kind) {
   return numerator / (scale_sum / static_cast<double>(n));
 }
 
+void GrowthMonitor::check(const FdmModel& m) {
+  double largest = 0.0;
+  std::size_t where = 0;
+  for (std::size_t i = 0; i < m.nodes.fx.size(); ++i) {
+    const double f = std::hypot(m.nodes.fx[i], m.nodes.fy[i]);
+    if (f > largest) {
+      largest = f;
+      where = i;
+    }
+  }
+  growth_count_ = (previous_max_ > 0.0 && largest > 10.0 * previous_max_) ? growth_count_ + 1 : 0;
+  previous_max_ = largest;
+  if (growth_count_ >= 8) {
+    throw InstabilityError(static_cast<std::uint64_t>(m.cycle), "node", where, "unbalanced force", largest,
+                           "grew tenfold at each of 8 consecutive checks");
+  }
+}
+
 SolveResult solve(FdmModel& m, const SolveOptions& options) {
   if (!(options.ratio_limit > 0.0) || options.check_interval < 1 || options.max_cycles < 0) {
     throw std::invalid_argument("solve: needs ratio_limit > 0, check_interval >= 1, max_cycles >= 0");
   }
   SolveResult result;
-  double previous_max = -1.0;
-  int growth_count = 0;
+  GrowthMonitor growth;
   const std::int64_t start = m.cycle;
   while (m.cycle - start < options.max_cycles) {
     const std::int64_t remaining = options.max_cycles - (m.cycle - start);
@@ -474,21 +491,7 @@ SolveResult solve(FdmModel& m, const SolveOptions& options) {
       result.converged = true;
       return result;
     }
-    double largest = 0.0;
-    std::size_t where = 0;
-    for (std::size_t i = 0; i < m.nodes.fx.size(); ++i) {
-      const double f = std::hypot(m.nodes.fx[i], m.nodes.fy[i]);
-      if (f > largest) {
-        largest = f;
-        where = i;
-      }
-    }
-    growth_count = (previous_max > 0.0 && largest > 10.0 * previous_max) ? growth_count + 1 : 0;
-    if (growth_count >= 8) {
-      throw InstabilityError(static_cast<std::uint64_t>(m.cycle), "node", where, "unbalanced force", largest,
-                             "grew tenfold at each of 8 consecutive checks");
-    }
-    previous_max = largest;
+    growth.check(m);
   }
   return result;
 }

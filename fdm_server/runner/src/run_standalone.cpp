@@ -217,12 +217,16 @@ void run_standalone(const StandaloneOptions& options) {
     } else {
       // The ratio is checked every 10 cycles of the stage (counted from its start, also across a restart).
       bool converged = false;
+      fdm::GrowthMonitor growth;
       while (position.cycles_in_stage < stage.max_cycles && !stopped) {
         fdm::step(m);
         after_cycle();
-        if (position.cycles_in_stage % 10 == 0 && fdm::unbalanced_force_ratio(m) <= stage.solve_ratio) {
-          converged = true;
-          break;
+        if (position.cycles_in_stage % 10 == 0) {
+          if (fdm::unbalanced_force_ratio(m) <= stage.solve_ratio) {
+            converged = true;
+            break;
+          }
+          growth.check(m);
         }
       }
       if (!converged && stopped) break;

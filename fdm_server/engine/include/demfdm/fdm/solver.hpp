@@ -41,6 +41,18 @@ struct SolveResult {
 // (exponential growth: the explicit scheme is unstable).
 SolveResult solve(FdmModel& model, const SolveOptions& options = {});
 
+// Detector of unbounded growth used by solve() and by the runner's solve stages: call check() at each ratio
+// evaluation; it throws demfdm::InstabilityError naming the node when the largest unbalanced force has grown
+// tenfold at each of 8 consecutive calls.
+class GrowthMonitor {
+ public:
+  void check(const FdmModel& model);
+
+ private:
+  double previous_max_ = -1.0;
+  int growth_count_ = 0;
+};
+
 // Nodal masses and time step for the model's TimeStepMode (normally called by step() when stale).
 // Mass scaling: a Gershgorin bound on the largest eigenvalue of M^-1 K. For a sub-triangle with area A,
 // opposite-edge lengths L_i and plane-strain stiffness D (norm d = max(2K + 2G/3, 2G), K including the pore
