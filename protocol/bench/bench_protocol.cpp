@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "demfdm/protocol/codec.hpp"
+#include "demfdm/protocol/crc32c.hpp"
 #include "demfdm/protocol/transport_factory.hpp"
 
 namespace demfdm::protocol {
@@ -260,6 +261,17 @@ void codec_forces(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * frame.size()));
 }
 
+// The checksum alone over a CYCLE_FORCES frame's bytes: each frame is summed twice (sender, receiver).
+void checksum_forces(benchmark::State& state) {
+  const auto nodes = static_cast<std::size_t>(state.range(0));
+  std::vector<std::byte> frame;
+  encode_frame(make_forces(nodes - 1), FrameMeta{}, frame);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(crc32c(frame));
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * frame.size()));
+}
+
 constexpr int kNodeCounts[] = {100, 400, 1600};
 
 std::string round_trip_name(const char* variant, Kind kind, int nodes) {
@@ -340,6 +352,7 @@ void register_benchmarks() {
   for (const int nodes : kNodeCounts) {
     benchmark::RegisterBenchmark("codec/velocities", codec_velocities)->Arg(nodes)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark("codec/forces", codec_forces)->Arg(nodes)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark("codec/crc32c_forces", checksum_forces)->Arg(nodes)->Unit(benchmark::kMicrosecond);
   }
 }
 
