@@ -86,26 +86,15 @@ TEST(coupling, lateral_pressure_through_interface_forces_gives_one_dimensional_c
   FdmModel m = make_model(mesh.grid);
   assign_elastic(m, all_zones(m), {bulk, shear}, 1700.0);
   apply_unit_cell_boundaries(m, mesh, 0.0);
-  std::vector<double> fx(mesh.interface_nodes.size()), fy(mesh.interface_nodes.size());
   std::vector<double> stiffness(mesh.interface_nodes.size(), 1.0e7);
   set_interface_stiffness(m, mesh.interface_nodes, stiffness);
   InterfaceKinematics kin;
+  std::vector<double> fx(mesh.segments.size()), fy(mesh.segments.size(), 0.0), moment(mesh.segments.size(), 0.0);
   for (int cycle = 0; cycle < 20000; ++cycle) {
     interface_kinematics(m, mesh.interface_nodes, kin);
-    std::fill(fx.begin(), fx.end(), 0.0);
-    std::fill(fy.begin(), fy.end(), 0.0);
-    for (std::size_t k = 0; k < mesh.segments.size(); ++k) {
-      const auto& s = mesh.segments[k];
-      // The column pushes the clay outward (+x) with pressure p over the segment.
-      const double length = std::hypot(m.nodes.x[s.node_b] - m.nodes.x[s.node_a], m.nodes.y[s.node_b] - m.nodes.y[s.node_a]);
-      const NodalForcePair f = split_segment_load(m.nodes.x[s.node_a], m.nodes.y[s.node_a], m.nodes.x[s.node_b],
-                                                  m.nodes.y[s.node_b], p * length, 0.0, 0.0);
-      fx[k] += f.ax;
-      fy[k] += f.ay;
-      fx[k + 1] += f.bx;
-      fy[k + 1] += f.by;
-    }
-    add_interface_forces(m, mesh.interface_nodes, fx, fy);
+    // The column pushes the clay outward (+x) with pressure p over each segment's current length.
+    for (std::size_t k = 0; k + 1 < kin.x.size(); ++k) fx[k] = p * std::hypot(kin.x[k + 1] - kin.x[k], kin.y[k + 1] - kin.y[k]);
+    add_segment_loads(m, mesh.segments, fx, fy, moment);
     step_coupled(m, 1.0e-5);
   }
   EXPECT_LT(unbalanced_force_ratio(m), 1e-6);
@@ -137,6 +126,13 @@ TEST(coupling, extra_stiffness_rescales_masses_without_a_zone_pass) {
   EXPECT_EQ(m.masses_computed_at, computed_at);  // no full recomputation
   EXPECT_DOUBLE_EQ(m.nodes.mass[node], 0.25 * (zone_part + 5.0 * zone_part) * dt * dt);
   EXPECT_EQ(m.nodes.mass[mesh.interface_nodes[4]], 0.25 * m.stiffness_row_sum[mesh.interface_nodes[4]] * dt * dt);
+  // Interface forces act for one cycle only.
+  add_interface_forces(m, {node}, {3.0}, {-2.0});
+  EXPECT_DOUBLE_EQ(m.nodes.coupling_fx[node], 3.0);
+  step_coupled(m, dt);
+  EXPECT_DOUBLE_EQ(m.nodes.coupling_fx[node], 0.0);
+  EXPECT_THROW(add_interface_forces(m, {node}, {1.0, 2.0}, {0.0}), std::invalid_argument);
+  EXPECT_THROW(add_segment_loads(m, mesh.segments, {1.0}, {1.0}, {1.0}), std::invalid_argument);
 }
 
 }  // namespace

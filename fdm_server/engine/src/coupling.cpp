@@ -1,9 +1,12 @@
 #include "demfdm/fdm/coupling.hpp"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "demfdm/fdm/boundary_conditions.hpp"
 #include "demfdm/fdm/measurement.hpp"
+#include "demfdm/fdm/segment_load.hpp"
 #include "demfdm/fdm/solver.hpp"
 
 namespace demfdm::fdm {
@@ -30,6 +33,24 @@ void add_interface_forces(FdmModel& model, const std::vector<std::int32_t>& node
     throw std::invalid_argument("add_interface_forces: force arrays must match the node list");
   }
   for (std::size_t k = 0; k < nodes.size(); ++k) add_coupling_force(model, nodes[k], fx[k], fy[k]);
+}
+
+void add_segment_loads(FdmModel& model, const std::vector<InterfaceSegment>& segments, const std::vector<double>& fx,
+                       const std::vector<double>& fy, const std::vector<double>& moment) {
+  if (fx.size() != segments.size() || fy.size() != segments.size() || moment.size() != segments.size()) {
+    throw std::invalid_argument("add_segment_loads: load arrays must match the segment list");
+  }
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const InterfaceSegment& s = segments[k];
+    if (s.node_a < 0 || s.node_b < 0 || s.node_a >= model.grid.node_count() || s.node_b >= model.grid.node_count()) {
+      throw std::invalid_argument("add_segment_loads: segment " + std::to_string(k) + " has a node id out of range");
+    }
+    if (!std::isfinite(moment[k])) throw std::invalid_argument("add_segment_loads: moment must be finite");
+    const NodalForcePair f = split_segment_load(model.nodes.x[s.node_a], model.nodes.y[s.node_a], model.nodes.x[s.node_b],
+                                                model.nodes.y[s.node_b], fx[k], fy[k], moment[k]);
+    add_coupling_force(model, s.node_a, f.ax, f.ay);
+    add_coupling_force(model, s.node_b, f.bx, f.by);
+  }
 }
 
 void set_interface_stiffness(FdmModel& model, const std::vector<std::int32_t>& nodes,

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "demfdm/fdm/model.hpp"
+#include "demfdm/fdm/unit_cell.hpp"
 
 namespace demfdm::fdm {
 
@@ -23,6 +24,13 @@ void interface_kinematics(const FdmModel& model, const std::vector<std::int32_t>
 // Throws std::invalid_argument for mismatched sizes, unknown nodes or non-finite forces.
 void add_interface_forces(FdmModel& model, const std::vector<std::int32_t>& nodes, const std::vector<double>& fx,
                           const std::vector<double>& fy);
+
+// Segment loads (resultant fx, fy in N/m and moment about the segment midpoint in N m/m, counter-clockwise
+// positive, one entry per segment) split onto the segments' end nodes with split_segment_load() at the
+// nodes' current positions and accumulated for the next cycle (a node shared by two segments gets both
+// shares). Throws std::invalid_argument for mismatched sizes or non-finite loads.
+void add_segment_loads(FdmModel& model, const std::vector<InterfaceSegment>& segments, const std::vector<double>& fx,
+                       const std::vector<double>& fy, const std::vector<double>& moment);
 
 // Per-node stiffness (N/m per m) added to the mass-scaling stiffness; persists until changed.
 void set_interface_stiffness(FdmModel& model, const std::vector<std::int32_t>& nodes,
