@@ -9,6 +9,7 @@
 
 #include "demfdm/common/h5_file.hpp"
 #include "demfdm/common/history_writer.hpp"
+#include "demfdm/common/instability_error.hpp"
 #include "demfdm/common/progress_bar.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/snapshot_group.hpp"
@@ -197,46 +198,58 @@ void run_standalone(const StandaloneOptions& options) {
     if ((done & 63) == 0) progress.update(done);
     if (stop_requested() || m.cycle == options.stop_at_cycle) stopped = true;
   };
-  for (; position.stage < scene.stages.size() && !stopped; ++position.stage) {
-    const Stage& stage = scene.stages[position.stage];
-    if (!position.stage_started) {
-      for (const VelocityChange& v : stage.velocities) {
-        std::size_t k = 0;
-        while (scene.boundaries[k].name != v.boundary) ++k;
-        fdm::prescribe_velocity(m, scene.boundary_nodes[k], v.components, v.vx, v.vy);
+  try {
+    for (; position.stage < scene.stages.size() && !stopped; ++position.stage) {
+      const Stage& stage = scene.stages[position.stage];
+      if (!position.stage_started) {
+        for (const VelocityChange& v : stage.velocities) {
+          std::size_t k = 0;
+          while (scene.boundaries[k].name != v.boundary) ++k;
+          fdm::prescribe_velocity(m, scene.boundary_nodes[k], v.components, v.vx, v.vy);
+        }
+        position.stage_started = 1;
+        position.cycles_in_stage = 0;
       }
-      position.stage_started = 1;
-      position.cycles_in_stage = 0;
-    }
-    if (stage.cycles > 0) {
-      while (position.cycles_in_stage < stage.cycles && !stopped) {
-        fdm::step(m);
-        after_cycle();
-      }
-      if (stopped && position.cycles_in_stage < stage.cycles) break;
-    } else {
-      // The ratio is checked every 10 cycles of the stage (counted from its start, also across a restart).
-      bool converged = false;
-      fdm::GrowthMonitor growth;
-      while (position.cycles_in_stage < stage.max_cycles && !stopped) {
-        fdm::step(m);
-        after_cycle();
-        if (position.cycles_in_stage % 10 == 0) {
-          if (fdm::unbalanced_force_ratio(m) <= stage.solve_ratio) {
-            converged = true;
-            break;
+      if (stage.cycles > 0) {
+        while (position.cycles_in_stage < stage.cycles && !stopped) {
+          fdm::step(m);
+          after_cycle();
+        }
+        if (stopped && position.cycles_in_stage < stage.cycles) break;
+      } else {
+        // The ratio is checked every 10 cycles of the stage (counted from its start, also across a restart).
+        bool converged = false;
+        fdm::GrowthMonitor growth;
+        while (position.cycles_in_stage < stage.max_cycles && !stopped) {
+          fdm::step(m);
+          after_cycle();
+          if (position.cycles_in_stage % 10 == 0) {
+            if (fdm::unbalanced_force_ratio(m) <= stage.solve_ratio) {
+              converged = true;
+              break;
+            }
+            growth.check(m);
           }
-          growth.check(m);
+        }
+        if (!converged && stopped) break;
+        if (!converged) {
+          throw std::runtime_error("stage '" + stage.name + "' did not reach unbalanced force ratio " +
+                                   std::to_string(stage.solve_ratio) + " in " + std::to_string(stage.max_cycles) +
+                                   " cycles (now " + std::to_string(fdm::unbalanced_force_ratio(m)) + ")");
         }
       }
-      if (!converged && stopped) break;
-      if (!converged) {
-        throw std::runtime_error("stage '" + stage.name + "' did not reach unbalanced force ratio " +
-                                 std::to_string(stage.solve_ratio) + " in " + std::to_string(stage.max_cycles) +
-                                 " cycles (now " + std::to_string(fdm::unbalanced_force_ratio(m)) + ")");
-      }
+      position.stage_started = 0;
     }
-    position.stage_started = 0;
+  } catch (const InstabilityError&) {
+    // Keep the failing state for diagnosis (a snapshot and a history row), then report.
+    try {
+      progress.finish();
+      record();
+      snapshot();
+      history.flush();
+    } catch (const std::exception&) {
+    }
+    throw;
   }
   progress.finish();
   record();
@@ -244,10 +257,14 @@ void run_standalone(const StandaloneOptions& options) {
   history.flush();
   write_restart((std::filesystem::path(options.out_dir) / "fdm_checkpoint.bin").string(), position, m);
   file.set_integer_attribute("/", "final_cycle", m.cycle);
-  file.set_integer_attribute("/", "stopped_by_signal", stopped ? 1 : 0);
+  file.set_integer_attribute("/", "stopped_early", stopped ? 1 : 0);
   file.flush();
   restore_default_signal_handlers();
-  if (stopped) std::fprintf(stderr, "fdm: stopped by signal at cycle %lld; state saved\n", static_cast<long long>(m.cycle));
+  if (stopped) {
+    std::fprintf(stderr, "fdm: stopped %s at cycle %lld; restart file %s/fdm_checkpoint.bin\n",
+                 stop_requested() ? "by signal" : "as requested (--stop-at-cycle)", static_cast<long long>(m.cycle),
+                 options.out_dir.c_str());
+  }
 }
 
 }  // namespace demfdm::fdm_server
