@@ -1,7 +1,8 @@
 // dem_server: the DEM (discrete, 2D disks) side of demfdm.
 //   dem_server [--listen ADDR | --connect ADDR] [--token-file F] [--io-timeout S] [--scene FILE] [--out DIR]
 //       serves the DEM side of a coupled run (protocol/SPEC.md section 8)
-//   dem_server run SCENE.toml --out DIR [--quiet]   a standalone DEM scene (biaxial test, column in a box)
+//   dem_server run SCENE.toml --out DIR [--quiet] [--restart CHECKPOINT]
+//       a standalone DEM scene (biaxial test, column in a box), optionally continued from a run checkpoint
 //   dem_server validate SCENE.toml                  checks the DEM side's part of a coupled scene
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   run->add_option("scene", options.scene_path, "scene file (TOML)")->required();
   run->add_option("--out", options.out_dir, "output directory")->required();
   run->add_flag("--quiet", options.quiet, "no progress display");
+  run->add_option("--restart", options.restart_path, "continue the loading phase from a run checkpoint (DIR/restart_*.bin)");
   if (auto code = demfdm::protocol::parse_command_line(app, argc, argv)) return *code;
   if (validate->parsed()) return demfdm::dem_coupled::validate_coupled_scene(validate_path);
   if (!run->parsed()) return demfdm::dem_coupled::serve_coupled(server);

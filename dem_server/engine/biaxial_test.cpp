@@ -111,20 +111,18 @@ BiaxialWalls prepare_biaxial_sample(Model& model, const BiaxialTest& spec, Rando
   return walls;
 }
 
-BiaxialResult shear_biaxial_sample(Model& model, const BiaxialWalls& walls, const BiaxialTest& spec,
-                                   const std::function<bool(const Model&, const BiaxialPoint&)>& observer) {
-  BiaxialResult result;
-  SampleBox box = sample_box(model, walls);
-  const double width0 = box.right - box.left, height0 = box.top - box.bottom;
-  {
-    double solid = 0.0;
-    const BallState& b = model.balls();
-    for (std::size_t i = 0; i < b.size(); ++i) solid += std::numbers::pi * b.radius[i] * b.radius[i];
-    result.initial_porosity = 1.0 - solid / (width0 * height0);
-    result.ball_count = b.size();
-  }
+BiaxialShear::BiaxialShear(Model& model, const BiaxialWalls& walls, const BiaxialTest& spec)
+    : model_(model), walls_(walls), spec_(spec) {
+  const SampleBox box = sample_box(model, walls);
+  width0_ = box.right - box.left;
+  height0_ = box.top - box.bottom;
+  double solid = 0.0;
+  const BallState& b = model.balls();
+  for (std::size_t i = 0; i < b.size(); ++i) solid += std::numbers::pi * b.radius[i] * b.radius[i];
+  partial_.initial_porosity = 1.0 - solid / (width0_ * height0_);
+  partial_.ball_count = b.size();
   auto& groups = model.walls().groups;
-  const double platen_speed = 0.5 * spec.axial_strain_rate * height0;
+  const double platen_speed = 0.5 * spec.axial_strain_rate * height0_;
   for (std::size_t g : {walls.top, walls.bottom}) {
     groups[g].motion = WallMotion::kPrescribed;
     groups[g].velocity_x = 0.0;
@@ -132,22 +130,70 @@ BiaxialResult shear_biaxial_sample(Model& model, const BiaxialWalls& walls, cons
   }
   groups[walls.top].velocity_y = -platen_speed;
   groups[walls.bottom].velocity_y = platen_speed;
+}
 
-  double best = -1.0;
-  while (true) {
-    update_stress_lengths(model, walls);
-    model.cycle();
-    if (model.cycle_count() % spec.record_every != 0) continue;
-    const BiaxialPoint p = measure_biaxial_state(model, walls, width0, height0);
-    result.history.push_back(p);
-    if (p.mobilised_friction_deg > best) {
-      best = p.mobilised_friction_deg;
-      result.peak_friction_angle_deg = p.mobilised_friction_deg;
-      result.axial_strain_at_peak = p.axial_strain;
-    }
-    if (observer && !observer(model, p)) break;
-    if (p.axial_strain >= spec.max_axial_strain) break;
+namespace {
+constexpr std::size_t kPointFields = 8;
+}
+
+BiaxialShear::BiaxialShear(Model& model, const BiaxialWalls& walls, const BiaxialTest& spec,
+                           const std::vector<double>& state)
+    : model_(model), walls_(walls), spec_(spec) {
+  if (state.size() < 6 || (state.size() - 6) % kPointFields != 0) {
+    throw std::invalid_argument("biaxial test: saved shear state has the wrong length");
   }
+  width0_ = state[0];
+  height0_ = state[1];
+  partial_.initial_porosity = state[2];
+  partial_.ball_count = static_cast<std::size_t>(state[3]);
+  partial_.peak_friction_angle_deg = state[4];
+  partial_.axial_strain_at_peak = state[5];
+  for (std::size_t k = 6; k < state.size(); k += kPointFields) {
+    BiaxialPoint p;
+    p.cycle = static_cast<std::uint64_t>(state[k]);
+    p.time = state[k + 1];
+    p.axial_strain = state[k + 2];
+    p.lateral_strain = state[k + 3];
+    p.volumetric_strain = state[k + 4];
+    p.sigma_axial = state[k + 5];
+    p.sigma_lateral = state[k + 6];
+    p.mobilised_friction_deg = state[k + 7];
+    partial_.history.push_back(p);
+  }
+}
+
+std::vector<double> BiaxialShear::saved_state() const {
+  std::vector<double> s = {width0_, height0_, partial_.initial_porosity, static_cast<double>(partial_.ball_count),
+                           partial_.peak_friction_angle_deg, partial_.axial_strain_at_peak};
+  for (const BiaxialPoint& p : partial_.history) {
+    s.insert(s.end(), {static_cast<double>(p.cycle), p.time, p.axial_strain, p.lateral_strain, p.volumetric_strain,
+                       p.sigma_axial, p.sigma_lateral, p.mobilised_friction_deg});
+  }
+  return s;
+}
+
+bool BiaxialShear::run(const BiaxialObserver& observer) {
+  if (!partial_.history.empty() && partial_.history.back().axial_strain >= spec_.max_axial_strain) return true;
+  while (true) {
+    update_stress_lengths(model_, walls_);
+    model_.cycle();
+    if (model_.cycle_count() % spec_.record_every != 0) continue;
+    const BiaxialPoint p = measure_biaxial_state(model_, walls_, width0_, height0_);
+    partial_.history.push_back(p);
+    if (partial_.history.size() == 1 || p.mobilised_friction_deg > partial_.peak_friction_angle_deg) {
+      partial_.peak_friction_angle_deg = p.mobilised_friction_deg;
+      partial_.axial_strain_at_peak = p.axial_strain;
+    }
+    if (p.axial_strain >= spec_.max_axial_strain) {
+      if (observer) observer(model_, p);
+      return true;
+    }
+    if (observer && !observer(model_, p)) return false;
+  }
+}
+
+BiaxialResult BiaxialShear::result() const {
+  BiaxialResult result = partial_;
   // Dilatancy: steepest dilation over secants spanning about 1/10 of the strain range.
   const std::size_t n = result.history.size();
   const std::size_t span = std::max<std::size_t>(2, n / 10);
@@ -163,6 +209,13 @@ BiaxialResult shear_biaxial_sample(Model& model, const BiaxialWalls& walls, cons
   }
   result.dilatancy_angle_deg = steepest > -1e299 ? std::asin(steepest) * kDegrees : 0.0;
   return result;
+}
+
+BiaxialResult shear_biaxial_sample(Model& model, const BiaxialWalls& walls, const BiaxialTest& spec,
+                                   const BiaxialObserver& observer) {
+  BiaxialShear shear(model, walls, spec);
+  shear.run(observer);
+  return shear.result();
 }
 
 }  // namespace demfdm::dem

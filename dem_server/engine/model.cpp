@@ -512,8 +512,10 @@ ContactReport Model::contacts() const {
 double Model::unbalanced_force_ratio() {
   if (needs_rebuild_) rebuild();
   if (balls_.size() == 0) return 0.0;
-  // Re-evaluate the forces at the current state with dt = 0: the shear increments vanish, so history, energy
-  // and the wall results of the last cycle stay as they are (wall arrays are restored).
+  // Re-evaluate the forces at the current state with dt = 0 (no shear increments). The pass could still clip
+  // a stored shear force to the Coulomb limit at the new positions, so the histories are restored afterwards,
+  // as are the wall results of the last cycle: measuring must not change the run.
+  const std::vector<double> shear = history_.shear_force, rolling = history_.rolling_moment;
   const std::vector<double> fx = walls_.force_x, fy = walls_.force_y, mz = walls_.moment, ks = walls_.stiffness_sum;
   const std::vector<double> kn = walls_.node_stiffness;
   const std::vector<std::uint32_t> count = walls_.contact_count;
@@ -538,6 +540,8 @@ double Model::unbalanced_force_ratio() {
   walls_.stiffness_sum = ks;
   walls_.node_stiffness = kn;
   walls_.contact_count = count;
+  history_.shear_force = shear;
+  history_.rolling_moment = rolling;
   const ContactReport report = contacts();
   double contact_sum = 0.0;
   for (std::size_t c = 0; c < report.size(); ++c) contact_sum += std::hypot(report.normal_force[c], report.shear_force[c]);

@@ -21,7 +21,7 @@ class SceneFile : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   H5File run(const std::string& name) {
-    StandaloneOptions o{std::string(DEMFDM_SCENARIO_DIR) + "/" + name, dir_.string(), true};
+    StandaloneOptions o{std::string(DEMFDM_SCENARIO_DIR) + "/" + name, dir_.string(), true, {}};
     EXPECT_TRUE(run_standalone(o));
     return H5File::open_read_only((dir_ / "dem.h5").string());
   }
@@ -43,8 +43,8 @@ TEST_F(SceneFile, BiaxialGivesPlausibleFrictionAndDilatancy) {
 TEST_F(SceneFile, ColumnInBoxIsBuiltAndCarriesThePlate) {
   H5File f = run("dem_column_in_box.toml");
   EXPECT_GT(f.read_real_attribute("/results", "ball_count"), 300.0);
-  EXPECT_NEAR(f.read_real_attribute("/results", "settlement"), 0.006, 1e-4);
-  EXPECT_GT(f.read_real_attribute("/results", "plate_stress"), 1e3);
+  EXPECT_NEAR(f.read_real_attribute("/results", "settlement"), 0.03, 1e-4);
+  EXPECT_GT(f.read_real_attribute("/results", "plate_stress"), 1e4);
   const double top = f.read_real_attribute("/results", "column_top");
   EXPECT_GT(top, 0.3);
   EXPECT_LT(top, 0.5);

@@ -10,6 +10,7 @@
 #include "demfdm/common/h5_file.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/dem/model.hpp"
+#include "demfdm/dem_server/run_checkpoint.hpp"
 #include "demfdm/dem_server/run_standalone.hpp"
 
 namespace demfdm::dem_server {
@@ -58,7 +59,7 @@ class StandaloneRun : public ::testing::Test {
     return p.string();
   }
   std::string error_for(const std::string& text) {
-    StandaloneOptions o{write_scene(text), (dir_ / "out").string(), true};
+    StandaloneOptions o{write_scene(text), (dir_ / "out").string(), true, {}};
     try {
       run_standalone(o);
     } catch (const ScenarioError& e) {
@@ -95,7 +96,7 @@ TEST_F(StandaloneRun, UnknownKeyAndSceneAreRejected) {
 }
 
 TEST_F(StandaloneRun, SmallBiaxialWritesResultsAndCheckpoint) {
-  StandaloneOptions o{write_scene(kSmallBiaxial), (dir_ / "out").string(), true};
+  StandaloneOptions o{write_scene(kSmallBiaxial), (dir_ / "out").string(), true, {}};
   ASSERT_TRUE(run_standalone(o));
   H5File f = H5File::open_read_only((dir_ / "out" / "dem.h5").string());
   const double phi = f.read_real_attribute("/results", "peak_friction_angle_deg");
@@ -107,10 +108,42 @@ TEST_F(StandaloneRun, SmallBiaxialWritesResultsAndCheckpoint) {
   const std::vector<double> cycles = f.read_real_dataset("/history/cycle");
   ASSERT_FALSE(cycles.empty());
   EXPECT_TRUE(fs::exists(dir_ / "out" / "dem.xmf"));
-  std::ifstream ck(dir_ / "out" / "checkpoint.bin", std::ios::binary);
-  const dem::Model m = dem::Model::load(ck);
+  const dem::Model m = model_of(read_run_checkpoint((dir_ / "out" / "restart.bin").string()));
   EXPECT_GE(static_cast<double>(m.cycle_count()), cycles.back());
   EXPECT_GT(m.balls().size(), 50u);
+}
+
+// Restarting from an intermediate run checkpoint reproduces the uninterrupted run bitwise (same final model,
+// same results).
+TEST_F(StandaloneRun, RestartContinuesBitwise) {
+  const std::string scene = write_scene(replace(kSmallBiaxial, "history_interval = 50", "history_interval = 50\ncheckpoint_interval = 500"));
+  StandaloneOptions full{scene, (dir_ / "full").string(), true, {}};
+  ASSERT_TRUE(run_standalone(full));
+  std::string intermediate;
+  for (const auto& entry : fs::directory_iterator(dir_ / "full")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("restart_", 0) == 0 && (intermediate.empty() || name < fs::path(intermediate).filename().string())) {
+      intermediate = entry.path().string();
+    }
+  }
+  ASSERT_FALSE(intermediate.empty()) << "no intermediate checkpoint written";
+  StandaloneOptions resumed{scene, (dir_ / "resumed").string(), true, intermediate};
+  ASSERT_TRUE(run_standalone(resumed));
+  const RunCheckpoint a = read_run_checkpoint((dir_ / "full" / "restart.bin").string());
+  const RunCheckpoint b = read_run_checkpoint((dir_ / "resumed" / "restart.bin").string());
+  EXPECT_TRUE(a.model_bytes == b.model_bytes) << "final models differ";
+  EXPECT_EQ(a.scene_state, b.scene_state);
+  EXPECT_EQ(a.random_state, b.random_state);
+  H5File fa = H5File::open_read_only((dir_ / "full" / "dem.h5").string());
+  H5File fb = H5File::open_read_only((dir_ / "resumed" / "dem.h5").string());
+  EXPECT_EQ(fa.read_real_attribute("/results", "peak_friction_angle_deg"),
+            fb.read_real_attribute("/results", "peak_friction_angle_deg"));
+  EXPECT_EQ(fa.read_real_attribute("/results", "dilatancy_angle_deg"),
+            fb.read_real_attribute("/results", "dilatancy_angle_deg"));
+  // A restart file of another scenario is refused.
+  const std::string other = write_scene(replace(kSmallBiaxial, "seed = 3", "seed = 4"));
+  StandaloneOptions wrong{other, (dir_ / "wrong").string(), true, intermediate};
+  EXPECT_THROW(run_standalone(wrong), ScenarioError);
 }
 
 }  // namespace

@@ -83,6 +83,8 @@ DemSceneCommon read_dem_common(const ScenarioTable& dem) {
         static_cast<std::uint64_t>(output->integer("snapshot_interval", 5000, IntegerRange::at_least(1)));
     out.history_interval =
         static_cast<std::uint64_t>(output->integer("history_interval", 100, IntegerRange::at_least(1)));
+    out.checkpoint_interval =
+        static_cast<std::uint64_t>(output->integer("checkpoint_interval", 0, IntegerRange::non_negative()));
   }
   return out;
 }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -12,10 +14,13 @@
 #include "demfdm/dem/biaxial_test.hpp"
 #include "demfdm/dem_server/dem_output.hpp"
 #include "demfdm/dem_server/dem_scene.hpp"
+#include "demfdm/dem_server/run_checkpoint.hpp"
 
 namespace demfdm::dem_server {
 
 namespace {
+
+RunCheckpoint open_restart(const std::string& path, const ScenarioTable& scenario, const std::string& scene);
 
 const RealRange kPositive = RealRange::positive();
 
@@ -54,30 +59,59 @@ bool run_biaxial(const ScenarioTable& scenario, const DemSceneCommon& common, co
 
   DemOutput output(options.out_dir, scenario,
                    {"cycle", "time", "axial_strain", "lateral_strain", "volumetric_strain", "sigma_axial",
-                    "sigma_lateral", "mobilised_friction_deg", "unbalanced_force_ratio", "max_overlap_ratio"});
-  dem::Model model = make_model(common);
+                    "sigma_lateral", "mobilised_friction_deg", "max_overlap_ratio"});
   dem::RandomStream random(common.seed);
-  if (!options.quiet) std::fprintf(stderr, "dem: generating and consolidating the biaxial sample\n");
-  const dem::BiaxialWalls walls = dem::prepare_biaxial_sample(model, spec, random);
+  std::optional<RunCheckpoint> restart;
+  if (!options.restart_path.empty()) restart = open_restart(options.restart_path, scenario, "biaxial");
+  dem::Model model = restart ? model_of(*restart) : make_model(common);
+  dem::BiaxialWalls walls;
+  std::uint64_t start = 0;
+  std::optional<dem::BiaxialShear> shear;
+  if (restart) {
+    restore_random(*restart, random);
+    const std::vector<double>& st = restart->scene_state;
+    if (st.size() < 4) throw std::runtime_error("run checkpoint " + options.restart_path + ": no biaxial state");
+    walls = {static_cast<std::size_t>(st[0]), static_cast<std::size_t>(st[1]), static_cast<std::size_t>(st[2]),
+             static_cast<std::size_t>(st[3])};
+    shear.emplace(model, walls, spec, std::vector<double>(st.begin() + 4, st.end()));
+    start = restart->loading_start_cycle;
+  } else {
+    if (!options.quiet) std::fprintf(stderr, "dem: generating and consolidating the biaxial sample\n");
+    walls = dem::prepare_biaxial_sample(model, spec, random);
+    start = model.cycle_count();
+    shear.emplace(model, walls, spec);
+  }
   output.write_snapshot(model);
+  const auto checkpoint = [&](const std::string& file) {
+    std::vector<double> state = {static_cast<double>(walls.bottom), static_cast<double>(walls.top),
+                                 static_cast<double>(walls.left), static_cast<double>(walls.right)};
+    const std::vector<double> shear_state = shear->saved_state();
+    state.insert(state.end(), shear_state.begin(), shear_state.end());
+    write_run_checkpoint(output.directory() + "/" + file,
+                         make_run_checkpoint("biaxial", scenario.text_hash(), start, random, state, model));
+  };
 
-  const double expected_cycles = spec.max_axial_strain / spec.axial_strain_rate / model.last_cycle().timestep;
+  const double expected_cycles = spec.max_axial_strain / spec.axial_strain_rate / model.critical_timestep() /
+                                 common.settings.safety_factor;
   ProgressBar progress(static_cast<std::uint64_t>(expected_cycles), progress_options("biaxial", options.quiet));
-  const std::uint64_t start = model.cycle_count();
   bool stopped = false;
-  const dem::BiaxialResult result =
-      dem::shear_biaxial_sample(model, walls, spec, [&](const dem::Model& m, const dem::BiaxialPoint& p) {
-        output.append_history({static_cast<double>(p.cycle), p.time, p.axial_strain, p.lateral_strain,
-                               p.volumetric_strain, p.sigma_axial, p.sigma_lateral, p.mobilised_friction_deg,
-                               std::nan(""), m.last_cycle().max_overlap_ratio});
-        if ((m.cycle_count() - start) % common.snapshot_interval < spec.record_every) output.write_snapshot(m);
-        progress.update(m.cycle_count() - start);
-        if (stop_requested()) {
-          stopped = true;
-          return false;
-        }
-        return true;
-      });
+  shear->run([&](const dem::Model& m, const dem::BiaxialPoint& p) {
+    output.append_history({static_cast<double>(p.cycle), p.time, p.axial_strain, p.lateral_strain,
+                           p.volumetric_strain, p.sigma_axial, p.sigma_lateral, p.mobilised_friction_deg,
+                           m.last_cycle().max_overlap_ratio});
+    const std::uint64_t done = m.cycle_count() - start;
+    if (done % common.snapshot_interval < spec.record_every) output.write_snapshot(m);
+    if (common.checkpoint_interval > 0 && done % common.checkpoint_interval < spec.record_every) {
+      checkpoint(fmt::format("restart_{:09d}.bin", m.cycle_count()));
+    }
+    progress.update(done);
+    if (stop_requested()) {
+      stopped = true;
+      return false;
+    }
+    return true;
+  });
+  const dem::BiaxialResult result = shear->result();
   progress.finish();
   output.write_snapshot(model);
   output.set_result("peak_friction_angle_deg", result.peak_friction_angle_deg);
@@ -85,7 +119,7 @@ bool run_biaxial(const ScenarioTable& scenario, const DemSceneCommon& common, co
   output.set_result("dilatancy_angle_deg", result.dilatancy_angle_deg);
   output.set_result("initial_porosity", result.initial_porosity);
   output.set_result("ball_count", static_cast<double>(result.ball_count));
-  output.write_checkpoint(model);
+  checkpoint("restart.bin");
   output.flush();
   std::printf("biaxial: %zu balls, porosity %.4f, peak friction angle %.2f deg at axial strain %.4f, "
               "dilatancy angle %.2f deg%s\n", result.ball_count, result.initial_porosity,
@@ -128,28 +162,46 @@ bool run_column_in_box(const ScenarioTable& scenario, const DemSceneCommon& comm
   DemOutput output(options.out_dir, scenario,
                    {"cycle", "time", "settlement", "plate_stress", "unbalanced_force_ratio", "kinetic_energy",
                     "max_overlap_ratio"});
-  dem::Model model = make_model(common);
-  model.add_wall("box", {0.0, 0.0, width, width}, {height, 0.0, 0.0, height}, {{0u, 1u}, {1u, 2u}, {2u, 3u}});
   dem::RandomStream random(common.seed);
-  if (!options.quiet) std::fprintf(stderr, "dem: depositing %d layers\n", spec.layers);
-  dem::generate_by_layered_deposition(model, spec, random);
+  std::optional<RunCheckpoint> restart;
+  if (!options.restart_path.empty()) restart = open_restart(options.restart_path, scenario, "column_in_box");
+  dem::Model model = restart ? model_of(*restart) : make_model(common);
+  double top = 0.0, settlement = 0.0, peak_stress = 0.0;
+  std::size_t plate = 0;
+  std::uint64_t start = 0;
+  if (restart) {
+    restore_random(*restart, random);
+    const std::vector<double>& st = restart->scene_state;
+    if (st.size() != 3) throw std::runtime_error("run checkpoint " + options.restart_path + ": no column state");
+    plate = static_cast<std::size_t>(st[0]);
+    top = st[1];
+    peak_stress = st[2];
+    start = restart->loading_start_cycle;
+  } else {
+    model.add_wall("box", {0.0, 0.0, width, width}, {height, 0.0, 0.0, height}, {{0u, 1u}, {1u, 2u}, {2u, 3u}});
+    if (!options.quiet) std::fprintf(stderr, "dem: depositing %d layers\n", spec.layers);
+    dem::generate_by_layered_deposition(model, spec, random);
+    for (std::size_t i = 0; i < model.balls().size(); ++i) top = std::max(top, model.balls().y[i] + model.balls().radius[i]);
+    plate = model.add_wall("plate", {0.0, width}, {top, top}, {{0u, 1u}});
+    dem::WallGroup& g = model.walls().groups[plate];
+    g.motion = dem::WallMotion::kPrescribed;
+    g.velocity_y = -plate_velocity;
+    g.servo_direction_y = -1.0;  // measured stress: the balls push the plate up
+    g.centre_x = 0.5 * width;
+    g.centre_y = top;
+    start = model.cycle_count();
+  }
   output.write_snapshot(model);
-
-  double top = 0.0;
-  for (std::size_t i = 0; i < model.balls().size(); ++i) top = std::max(top, model.balls().y[i] + model.balls().radius[i]);
-  const std::size_t plate = model.add_wall("plate", {0.0, width}, {top, top}, {{0u, 1u}});
-  dem::WallGroup& g = model.walls().groups[plate];
-  g.motion = dem::WallMotion::kPrescribed;
-  g.velocity_y = -plate_velocity;
-  g.servo_direction_y = -1.0;  // measured stress: the balls push the plate up
-  g.centre_x = 0.5 * width;
-  g.centre_y = top;
+  const auto checkpoint = [&](const std::string& file) {
+    write_run_checkpoint(output.directory() + "/" + file,
+                         make_run_checkpoint("column_in_box", scenario.text_hash(), start, random,
+                                             {static_cast<double>(plate), top, peak_stress}, model));
+  };
 
   const double dt = model.critical_timestep() * common.settings.safety_factor;
   ProgressBar progress(static_cast<std::uint64_t>(max_settlement / plate_velocity / dt),
                        progress_options("column", options.quiet));
-  const std::uint64_t start = model.cycle_count();
-  double settlement = 0.0, peak_stress = 0.0;
+  settlement = top - model.walls().nodes.y[model.walls().groups[plate].nodes[0]];
   bool stopped = false;
   while (settlement < max_settlement) {
     model.cycle();
@@ -164,6 +216,9 @@ bool run_column_in_box(const ScenarioTable& scenario, const DemSceneCommon& comm
                              model.last_cycle().max_overlap_ratio});
     }
     if (done % common.snapshot_interval == 0) output.write_snapshot(model);
+    if (common.checkpoint_interval > 0 && done % common.checkpoint_interval == 0) {
+      checkpoint(fmt::format("restart_{:09d}.bin", model.cycle_count()));
+    }
     progress.update(done);
     if (stop_requested()) {
       stopped = true;
@@ -178,12 +233,22 @@ bool run_column_in_box(const ScenarioTable& scenario, const DemSceneCommon& comm
   output.set_result("settlement", settlement);
   output.set_result("plate_stress", final_stress);
   output.set_result("peak_plate_stress", peak_stress);
-  output.write_checkpoint(model);
+  checkpoint("restart.bin");
   output.flush();
   std::printf("column_in_box: %zu balls, column top %.4f m, plate stress %.4g Pa at settlement %.4g m "
               "(peak %.4g Pa)%s\n", model.balls().size(), top, final_stress, settlement, peak_stress,
               stopped ? " (stopped early)" : "");
   return !stopped;
+}
+
+RunCheckpoint open_restart(const std::string& path, const ScenarioTable& scenario, const std::string& scene) {
+  RunCheckpoint c = read_run_checkpoint(path);
+  if (c.scenario_hash != scenario.text_hash() || c.scene != scene) {
+    throw ScenarioError(fmt::format("{}: the restart file {} was written for another scenario (scene '{}', hash "
+                                    "{:016x}; this one: scene '{}', hash {:016x})", scenario.source_name(), path,
+                                    c.scene, c.scenario_hash, scene, scenario.text_hash()));
+  }
+  return c;
 }
 
 }  // namespace

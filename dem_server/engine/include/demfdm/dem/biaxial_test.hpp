@@ -55,9 +55,33 @@ struct BiaxialWalls {
 // Adds the four walls and the balls (the model must have no walls and no balls yet), generates and consolidates.
 BiaxialWalls prepare_biaxial_sample(Model& model, const BiaxialTest& spec, RandomStream& random);
 
+using BiaxialObserver = std::function<bool(const Model&, const BiaxialPoint&)>;
+
+// The shear phase as a resumable object: its state (reference size, history so far) can be saved with the
+// model's checkpoint and restored, so a restarted test continues bitwise identically.
+class BiaxialShear {
+ public:
+  // Starts shearing a prepared sample: platens move towards each other, side walls keep their servo.
+  BiaxialShear(Model& model, const BiaxialWalls& walls, const BiaxialTest& spec);
+  // Resumes from `saved_state()` of an earlier run, on the model loaded from the same checkpoint.
+  BiaxialShear(Model& model, const BiaxialWalls& walls, const BiaxialTest& spec, const std::vector<double>& state);
+
+  // Cycles until max_axial_strain (returns true) or until `observer` returns false (returns false).
+  bool run(const BiaxialObserver& observer = {});
+  BiaxialResult result() const;
+  std::vector<double> saved_state() const;
+
+ private:
+  Model& model_;
+  BiaxialWalls walls_;
+  BiaxialTest spec_;
+  double width0_ = 0.0, height0_ = 0.0;
+  BiaxialResult partial_;
+};
+
 // Shears a prepared sample. `observer` (optional) sees each history point; returning false stops the test early.
 BiaxialResult shear_biaxial_sample(Model& model, const BiaxialWalls& walls, const BiaxialTest& spec,
-                                   const std::function<bool(const Model&, const BiaxialPoint&)>& observer = {});
+                                   const BiaxialObserver& observer = {});
 
 // Sample dimensions and stresses from the wall positions and forces.
 BiaxialPoint measure_biaxial_state(const Model& model, const BiaxialWalls& walls, double width0, double height0);

@@ -13,7 +13,7 @@ namespace demfdm::dem_server {
 
 // Output of a DEM run in one directory: dem.h5 (provenance attributes, /history, /snapshots/NNNNNN with
 // balls, contacts with forces and walls, /results attributes), dem.xmf for ParaView (particle series, rewritten
-// after each snapshot) and checkpoint.bin (Model::save) at the end. Flushed after every snapshot.
+// after each snapshot). Flushed after every snapshot. (Standalone restart files: run_checkpoint.hpp.)
 //
 // Snapshot datasets (per /snapshots/NNNNNN): balls/{id, position [N,3], radius, velocity [N,3], omega},
 // contacts/{first, second, with_wall, point [C,2], normal [C,2], normal_force, shear_force}, walls/{node_position
@@ -24,8 +24,10 @@ class DemOutput {
   void write_snapshot(const dem::Model& model);
   void append_history(std::initializer_list<double> row) { history_->append(row); }
   void set_result(const std::string& name, double value);
+  // DIR/checkpoint.bin: the model alone (Model::save), as the coupled mode writes it on request.
   void write_checkpoint(const dem::Model& model);
   void flush();
+  const std::string& directory() const { return out_dir_; }
 
  private:
   std::string out_dir_;

@@ -20,7 +20,7 @@ namespace demfdm::dem_server {
 //                         rolling_friction
 //   [dem.gradation]       radius_min, radius_max (uniform), or sieve_size = [d...] (m) with
 //                         sieve_passing = [% by mass...] from 0 to 100
-//   [dem.output]          snapshot_interval, history_interval (cycles)
+//   [dem.output]          snapshot_interval, history_interval, checkpoint_interval (cycles)
 struct DemSceneCommon {
   dem::ModelSettings settings;
   dem::BallMaterial ball;
@@ -29,6 +29,7 @@ struct DemSceneCommon {
   std::uint64_t seed = 1;
   std::uint64_t snapshot_interval = 5000;
   std::uint64_t history_interval = 100;
+  std::uint64_t checkpoint_interval = 0;  // cycles of the loading phase between restart files (0: only at the end)
 };
 
 // Reads the table (normally scenario.table("dem")); throws ScenarioError naming file, key, value and what is
