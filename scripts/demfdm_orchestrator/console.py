@@ -1,6 +1,9 @@
 """Our terminal output, shared by the threads that echo the children's lines and the progress display: one lock,
 and a status line (the progress bar) that is cleared before any other line is written and drawn again after,
-so log lines never land in the middle of the bar."""
+so log lines never land in the middle of the bar.
+
+A terminal or pipe that goes away (e.g. `demfdm run ... | head`) is ignored: the reader threads must go on
+draining the children's pipes, and the logs in DIR still get every line."""
 import os
 import sys
 import threading
@@ -23,20 +26,23 @@ class Console:
             self.err.write(self._status)
             self.err.flush()
 
-    def _write(self, stream, text):
-        with self._lock:
-            self._clear_status()
-            if self.interactive and self._status and stream is not self.err:
-                self.err.flush()
-            stream.write(text if text.endswith("\n") else text + "\n")
-            stream.flush()
-            self._draw_status()
-
     def _width(self):
         try:
             return os.get_terminal_size(self.err.fileno()).columns
         except (OSError, ValueError, AttributeError):
             return 120
+
+    def _write(self, stream, text):
+        with self._lock:
+            try:
+                self._clear_status()
+                if self.interactive and self._status and stream is not self.err:
+                    self.err.flush()
+                stream.write(text if text.endswith("\n") else text + "\n")
+                stream.flush()
+                self._draw_status()
+            except (OSError, ValueError):
+                pass
 
     def stderr_line(self, text):
         self._write(self.err, text)
@@ -50,20 +56,26 @@ class Console:
     def status(self, text):
         """On a terminal: replace the status line in place. Elsewhere: print it as a plain line."""
         with self._lock:
-            if self.interactive:
-                self._clear_status()
-                # A status line that wraps could not be redrawn in place with a carriage return.
-                width = self._width()
-                self._status = text if len(text) < width else text[:max(width - 2, 1)] + "~"
-                self._draw_status()
-            else:
-                self.err.write(text + "\n")
-                self.err.flush()
+            try:
+                if self.interactive:
+                    self._clear_status()
+                    # A status line that wraps could not be redrawn in place with a carriage return.
+                    width = self._width()
+                    self._status = text if len(text) < width else text[:max(width - 2, 1)] + "~"
+                    self._draw_status()
+                else:
+                    self.err.write(text + "\n")
+                    self.err.flush()
+            except (OSError, ValueError):
+                pass
 
     def end_status(self):
         """Leave the last status line on screen (a terminal) and stop redrawing it."""
         with self._lock:
-            if self.interactive and self._status:
-                self.err.write("\n")
-                self.err.flush()
+            try:
+                if self.interactive and self._status:
+                    self.err.write("\n")
+                    self.err.flush()
+            except (OSError, ValueError):
+                pass
             self._status = ""

@@ -86,10 +86,29 @@ def _write_json_atomically(path, value):
     os.replace(tmp, path)
 
 
+def _end_with_parent():
+    """In the child before exec: SIGTERM when the orchestrator dies (even by SIGKILL), so that no side is left
+    running on its own. Linux only; elsewhere a no-op."""
+    parent = _ORCHESTRATOR_PID
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # the orchestrator died before prctl took effect
+        os._exit(1)
+
+
+_PR_SET_PDEATHSIG = 1
+_ORCHESTRATOR_PID = os.getpid()
+
+
 def _popen(command, env, label):
+    # Popen runs before any reader thread starts (see _launch_pair), so preexec_fn is safe here.
     try:
         return subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                start_new_session=True, env=env)
+                                start_new_session=True, env=env, preexec_fn=_end_with_parent)
     except OSError as e:
         raise OrchestratorError(f"cannot start the {label} side ({command[0]}): {e.strerror}", EXIT_USAGE_ERROR) \
             from None

@@ -1,6 +1,6 @@
 """Progress of a run from the FDM side's progress events (JSON lines on its stdout):
     {"event": "progress", "cycle": 1200, "settlement": 0.0041, "target": 0.03, "stress_total": 51234.0}
-    {"event": "done", "cycle": 9000, "settlement": 0.03}
+    {"event": "done", "cycle": 9000, "settlement": 0.03, "completion": "complete"}
 The FDM side drives the run to a target settlement, so the fraction done is settlement / target. On a terminal
 one status line is redrawn in place at most 4 times a second; elsewhere (logs, CI) a plain line is printed at
 every 10 % of progress or every 10 s. Events without settlement and target give cycles and rate only; a side
@@ -81,7 +81,9 @@ class ProgressDisplay:
             self.first = (now, cycle, settlement)
         if kind == "done":
             self.done = True
-            self._draw(now, cycle, settlement, final=True)
+            completion = event.get("completion")
+            self._draw(now, cycle, settlement, final=True,
+                       completion=completion if isinstance(completion, str) and completion != "complete" else None)
             self.console.end_status()
             return
         fraction = self._fraction(settlement)
@@ -107,7 +109,7 @@ class ProgressDisplay:
             return None
         return min(max(settlement / self.target, 0.0), 1.0)
 
-    def _draw(self, now, cycle, settlement, final):
+    def _draw(self, now, cycle, settlement, final, completion=None):
         if cycle is None and settlement is None:
             return
         t0, c0, s0 = self.first
@@ -132,7 +134,7 @@ class ProgressDisplay:
         if not final and fraction is not None and s0 is not None and now > t0 and settlement > s0:
             rate = (settlement - s0) / (now - t0)
             parts.append(f"ETA {format_duration((self.target - settlement) / rate)}")
-        prefix = "demfdm: done: " if final else "demfdm: "
+        prefix = "demfdm: " if not final else f"demfdm: done ({completion}): " if completion else "demfdm: done: "
         self.console.status(prefix + ", ".join(parts))
         self.last_draw = now
         self.draw_count += 1

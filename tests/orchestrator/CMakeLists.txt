@@ -6,7 +6,7 @@ file(MAKE_DIRECTORY ${demfdm_orchestrator_scratch})
 
 set(demfdm_orchestrator_tests
   TomlWriterTest ProgressDisplayTest MockRunTest PeerLossTest HungPeerTest InterruptTest BadInputTest
-  ServerValidationTest ProgressRunTest ResumeTest)
+  ServerValidationTest ProgressRunTest ResumeTest OrphanTest PlotStepTest)
 foreach(test_class IN LISTS demfdm_orchestrator_tests)
   add_test(NAME orchestrator.${test_class}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/orchestrator_test.py
@@ -16,3 +16,16 @@ foreach(test_class IN LISTS demfdm_orchestrator_tests)
            WORKING_DIRECTORY ${demfdm_orchestrator_scratch})
   set_tests_properties(orchestrator.${test_class} PROPERTIES TIMEOUT 60)
 endforeach()
+
+# The contract with our own servers, where they are built in this tree.
+if(TARGET dem_server AND TARGET fdm_server AND TARGET continuum_column)
+  add_test(NAME orchestrator.RealServerTest
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/orchestrator_test.py
+                   --demfdm ${CMAKE_SOURCE_DIR}/scripts/demfdm
+                   --mock-dem $<TARGET_FILE:mock_dem> --mock-fdm $<TARGET_FILE:mock_fdm>
+                   --scratch ${demfdm_orchestrator_scratch}
+                   --bin-dir $<TARGET_FILE_DIR:fdm_server> --continuum-column $<TARGET_FILE:continuum_column>
+                   --source-dir ${CMAKE_SOURCE_DIR} RealServerTest
+           WORKING_DIRECTORY ${demfdm_orchestrator_scratch})
+  set_tests_properties(orchestrator.RealServerTest PROPERTIES TIMEOUT 60)
+endif()

@@ -222,6 +222,12 @@ class ProgressDisplayTest(unittest.TestCase):
         display.on_event(self.event(70, 0.03))
         self.assertEqual(len(console.lines), 4)
 
+    def test_done_names_an_unusual_completion(self):
+        display, console = self.display(interactive=False)
+        display.on_event({"event": "done", "cycle": 60, "settlement": 0.01, "completion": "interrupted"})
+        self.assertTrue(console.lines[-1].startswith("demfdm: done (interrupted): settlement 10 mm"),
+                        console.lines[-1])
+
     def test_only_event_lines_are_events(self):
         parse = self.progress.parse_event
         self.assertEqual(parse('{"event": "progress", "cycle": 1}'), {"event": "progress", "cycle": 1})
@@ -372,6 +378,74 @@ class InterruptTest(ScratchTestCase):
         self.assertIn("interrupted again: terminating", stderr)
 
 
+def process_ended(pid):
+    """True when pid is gone or a zombie (dead, not yet reaped by whoever adopted it)."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="utf-8") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] in ("Z", "X")
+    except OSError:
+        return True
+
+
+class OrphanTest(ScratchTestCase):
+    def test_sides_end_when_the_orchestrator_is_killed(self):
+        run = self.start("run", TINY, "--out", self.out, "--io-timeout", "30", "--dem-cmd", CONFIG.mock_dem,
+                         "--fdm-cmd", f"{CONFIG.mock_fdm} --cycles 100000000", "--no-plots")
+        try:
+            pids = [self.wait_for_pid("dem"), self.wait_for_pid("fdm")]
+            time.sleep(0.5)
+            self.assertFalse(any(process_ended(p) for p in pids))
+            run.kill()
+            run.communicate(timeout=10)
+            end = time.monotonic() + 5.0
+            while time.monotonic() < end and not all(process_ended(p) for p in pids):
+                time.sleep(0.05)
+            self.assertTrue(all(process_ended(p) for p in pids), "a side outlived the killed orchestrator")
+        finally:
+            if run.poll() is None:
+                run.kill()
+
+
+class PlotStepTest(ScratchTestCase):
+    """After a successful run scripts/plot_results DIR runs; its failure is reported and changes nothing."""
+
+    def setUp(self):
+        super().setUp()
+        sys.path.insert(0, os.path.dirname(os.path.abspath(CONFIG.demfdm)))
+        from demfdm_orchestrator import cli
+        from demfdm_orchestrator.console import Console
+        self.cli = cli
+        self.repo = os.path.join(self.tmp, "repo")
+        os.makedirs(os.path.join(self.repo, "scripts"))
+        os.makedirs(self.out)
+        self.messages = []
+        sink = open(os.devnull, "w", encoding="utf-8")
+        self.addCleanup(sink.close)
+        self.console = Console(out=sink, err=sink, interactive=False)
+        self.console.note = self.messages.append
+
+    def plot_script(self, body):
+        path = os.path.join(self.repo, "scripts", "plot_results")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write("#!/usr/bin/python3\nimport sys, os\n" + body)
+        os.chmod(path, 0o755)
+
+    def test_plot_script_gets_the_output_directory(self):
+        self.plot_script("open(os.path.join(sys.argv[1], 'plotted'), 'w').close()\n")
+        self.cli._plot(self.repo, self.out, self.console)
+        self.assertTrue(os.path.exists(os.path.join(self.out, "plotted")))
+        self.assertFalse(any("failed" in m for m in self.messages), self.messages)
+
+    def test_plot_failure_is_reported(self):
+        self.plot_script("sys.exit(4)\n")
+        self.cli._plot(self.repo, self.out, self.console)
+        self.assertTrue(any("plotting failed with exit code 4" in m for m in self.messages), self.messages)
+
+    def test_no_plot_script_no_step(self):
+        self.cli._plot(self.repo, self.out, self.console)
+        self.assertEqual(self.messages, [])
+
+
 class BadInputTest(ScratchTestCase):
     def check_usage_error(self, args, *expected):
         done = self.demfdm(*args)
@@ -501,12 +575,79 @@ class ResumeTest(ScratchTestCase):
                 self.assertIn("--- demfdm resume ---", f.read())
 
 
+class RealServerTest(ScratchTestCase):
+    """The contract with our own servers: fdm_server's progress lines and Ctrl-C handling (against
+    continuum_column, an elastic continuum playing the DEM side), and both servers' validate subcommand."""
+
+    def setUp(self):
+        super().setUp()
+        if not (CONFIG.bin_dir and CONFIG.continuum_column and CONFIG.source_dir):
+            self.skipTest("needs --bin-dir, --continuum-column and --source-dir")
+        self.toml_writer = load_package()[0]
+
+    def scenario(self, name, changes):
+        """scenarios/NAME with dotted keys changed; a key that is gone from the scenario fails the test."""
+        with open(os.path.join(CONFIG.source_dir, "scenarios", name), "rb") as f:
+            document = tomllib.load(f)
+        for dotted, value in changes.items():
+            *parents, leaf = dotted.split(".")
+            table = document
+            for part in parents:
+                table = table[part]
+            self.assertIn(leaf, table, f"scenarios/{name} has no key {dotted}")
+            table[leaf] = value
+        return self.write_scenario(self.toml_writer.dumps(document))
+
+    def test_fdm_server_progress_and_interrupt(self):
+        # Held for ten million cycles after the target: only Ctrl-C ends this run in time.
+        scene = self.scenario("elastic_unit_cell_coupled.toml", {"loading.hold_cycles": 10_000_000})
+        run = subprocess.Popen([CONFIG.demfdm, "run", scene, "--out", self.out, "--bin-dir", CONFIG.bin_dir,
+                                "--dem-cmd", CONFIG.continuum_column, "--io-timeout", "10", "--no-plots"],
+                               stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        lines = []
+        try:
+            # Wait for the first progress line: by then fdm_server has its stop handler installed.
+            for line in run.stderr:
+                lines.append(line)
+                if line.startswith("demfdm: settlement"):
+                    break
+            time.sleep(0.5)
+            run.send_signal(signal.SIGINT)
+            lines += run.stderr.readlines()
+            run.wait(timeout=30)
+        finally:
+            if run.poll() is None:
+                run.kill()
+                run.wait()
+        stderr = "".join(lines)
+        self.assertEqual(run.returncode, 0, stderr)
+        self.assertIn("demfdm: done (interrupted): settlement 0.4 mm of 0.4 mm (100.0 %)", stderr)
+        self.assertIn("DEM side (continuum_column): exit 0 (ok); FDM side (fdm_server): exit 0 (ok) -> exit 0",
+                      stderr)
+        self.assertIn("interrupted by the user", stderr)
+
+    def test_servers_reject_bad_scenarios_before_launch(self):
+        cases = (("elastic_unit_cell_coupled.toml", {"clay.elastic.young": -1.0}, "clay.elastic.young", "fdm"),
+                 ("stone_column_unit_cell.toml", {"dem.ball.kn": -1.0}, "dem.ball.kn", "dem"))
+        for name, changes, key, side in cases:
+            scene = self.scenario(name, changes)
+            swap = ["--fdm-cmd", CONFIG.mock_fdm] if side == "dem" else ["--dem-cmd", CONFIG.mock_dem]
+            for args in (["validate", scene], ["run", scene, "--out", self.out, "--no-plots"]):
+                done = self.demfdm(*args, "--bin-dir", CONFIG.bin_dir, *swap)
+                self.assertEqual(done.returncode, 2, done.stderr)
+                self.assertIn(f"scenario error: {scene}: key '{key}' = -1", done.stderr)
+                self.assertFalse(os.path.exists(self.out))
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--demfdm", required=True)
     parser.add_argument("--mock-dem", required=True)
     parser.add_argument("--mock-fdm", required=True)
     parser.add_argument("--scratch", required=True)
+    parser.add_argument("--bin-dir", help="where our own dem_server and fdm_server are")
+    parser.add_argument("--continuum-column", help="the continuum stand-in for the DEM side")
+    parser.add_argument("--source-dir", help="the repository (for its scenarios/)")
     known, rest = parser.parse_known_args()
     vars(CONFIG).update(vars(known))
     unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
