@@ -225,6 +225,20 @@ TEST(AssemblyInvariants, TwoRunsAreBitwiseIdentical) {
   EXPECT_FALSE(same_state(a, c)) << "a different seed must give a different assembly";
 }
 
+// Measuring (the unbalanced force ratio re-evaluates every force) must not change the run.
+TEST(AssemblyInvariants, MeasuringDoesNotPerturbTheRun) {
+  Model a = busy_run(8, 200);
+  Model b = busy_run(8, 200);
+  for (int k = 0; k < 20; ++k) {
+    a.run(50);
+    b.run(50);
+    (void)b.unbalanced_force_ratio();
+    (void)b.contacts();
+    (void)b.energy_state();
+  }
+  EXPECT_TRUE(same_state(a, b));
+}
+
 TEST(AssemblyInvariants, CheckpointRestartContinuesBitwise) {
   Model a = busy_run(5, 700);
   std::stringstream file;
