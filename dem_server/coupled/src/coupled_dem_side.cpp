@@ -34,7 +34,9 @@ CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root) {
       static_cast<std::uint64_t>(column.integer("max_settle_cycles", 20000, IntegerRange::at_least(1)));
   d.max_balls = static_cast<std::uint64_t>(column.integer("max_balls", 200000, IntegerRange::closed(1, 2000000)));
   d.gradation = s.common.gradation;
-  s.overfill = column.real("overfill", 0.02, RealRange::closed(0.0, 0.5));
+  s.overfill = column.real("overfill", 0.1, RealRange::closed(0.0, 0.5));
+  s.radius_expansion = column.string("method", "radius_expansion", {"radius_expansion", "deposition"}) == "radius_expansion";
+  s.target_porosity = column.real("target_porosity", 0.16, RealRange::open(0.08, 0.5));
   s.history_interval = static_cast<std::uint64_t>(column.integer("history_interval", 100, IntegerRange::closed(1, 1000000)));
   root.finish();
   return s;
@@ -110,18 +112,28 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
     lifted_y[d.segment_a[j]] = y1 + 2.0 * (y1 - y0);
     lifted_y[d.segment_b[j]] = y1 + 2.0 * (y1 - y0);
   }
+  if (scene_.radius_expansion) {
+    build_by_radius_expansion(x0, x1, y0, y1);
+  } else {
   spec.height = (y1 - y0) * (1.0 + scene_.overfill);
   interface_->reset_node_positions(d.node_x, lifted_y);
   dem::generate_column_in_interface(*model_, *interface_, spec, *random_);
   {
+    // Also removed: any ball that escaped the bore while the plate was lifted (outside the walls it would
+    // load them from the clay's side).
     const double level = y1 + 0.02 * r_min;
     const auto& b = model_->balls();
     std::vector<char> keep(b.size(), 1);
-    for (std::size_t i = 0; i < b.size(); ++i) keep[i] = b.y[i] + b.radius[i] <= level ? 1 : 0;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      const bool inside = b.x[i] - b.radius[i] >= x0 - 1e-12 && b.x[i] + b.radius[i] <= x1 + 1e-12 &&
+                          b.y[i] - b.radius[i] >= y0 - 1e-12;
+      keep[i] = inside && b.y[i] + b.radius[i] <= level ? 1 : 0;
+    }
     model_->remove_balls(keep);
   }
   interface_->reset_node_positions(d.node_x, d.node_y);
   model_->settle(spec.settle_ratio, spec.max_settle_cycles);
+  }
   output_ = std::make_unique<dem_server::DemOutput>(
       out_dir_, scenario_,
       std::vector<std::string>{"cycle", "time", "wall_force_x", "wall_force_y", "plate_reaction_y", "kinetic_energy",
@@ -168,6 +180,27 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
     output_->append_history({static_cast<double>(in.cycle), model_->time(), wall_fx_, wall_fy_, s.plate_reaction_y,
                              s.kinetic_energy, s.max_overlap_ratio, static_cast<double>(s.contact_count)});
   }
+}
+
+void CoupledDemSide::build_by_radius_expansion(double x0, double x1, double y0, double y1) {
+  const auto& dep = scene_.deposition;
+  const std::vector<double> zero(interface_->node_count(), 0.0);
+  interface_->set_node_velocities(zero, zero);
+  for (int layer = 0; layer < dep.layers; ++layer) {
+    const double lo = y0 + (y1 - y0) * layer / dep.layers;
+    const double hi = layer + 1 == dep.layers ? y1 : y0 + (y1 - y0) * (layer + 1) / dep.layers;
+    dem::RadiusExpansion spec;
+    spec.polygon_x = {x0, x1, x1, x0};
+    spec.polygon_y = {lo, lo, hi, hi};
+    spec.gradation = dep.gradation;
+    spec.porosity = scene_.target_porosity;
+    spec.material = dep.material;
+    spec.equilibrium_ratio = dep.settle_ratio;
+    spec.max_equilibrium_cycles = dep.max_settle_cycles;
+    spec.max_balls = dep.max_balls;
+    dem::generate_by_radius_expansion(*model_, spec, *random_);
+  }
+  model_->settle(dep.settle_ratio, dep.max_settle_cycles);
 }
 
 protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::CheckpointRequest& r) {

@@ -205,7 +205,7 @@ void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       if (nodes_[i].grid_node < 0) continue;
       stiffness_nodes_.push_back(nodes_[i].grid_node);
-      stiffness_values_.push_back(f.node_stiffness[i] * per_metre);
+      stiffness_values_.push_back(scene_.coupling.stiffness_factor * f.node_stiffness[i] * per_metre);
     }
   }
   column_load_ = f.fy[plate_segment_];

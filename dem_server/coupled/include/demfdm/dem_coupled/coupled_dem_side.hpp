@@ -23,7 +23,13 @@ struct CoupledDemScene {
   dem_server::DemSceneCommon common;
   dem::LayeredDeposition deposition;  // bore geometry is taken from the interface
   std::uint64_t history_interval = 100;
-  double overfill = 0.02;  // column deposited this fraction taller than its bore, then trimmed to the plate
+  double overfill = 0.1;  // column deposited this fraction taller than its bore, then trimmed to the plate
+  // How the column is built in its bore: "radius_expansion" fills it layer by layer (each layer's balls placed
+  // small in its slice of the bore and grown to the target porosity, then cycled under gravity), dense and
+  // flush with the plate even in a bore a few grains wide; "deposition" drops and tamps each layer
+  // (assembly_generation.hpp), closer to construction but loose and arching in a narrow bore.
+  bool radius_expansion = true;
+  double target_porosity = 0.16;
 };
 CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root);
 
@@ -46,6 +52,7 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   void finish(protocol::ShutdownReason reason) override;
 
  private:
+  void build_by_radius_expansion(double x0, double x1, double y0, double y1);
   CoupledDemScene scene_;
   const ScenarioTable& scenario_;
   std::string out_dir_;

@@ -46,6 +46,10 @@ struct CouplingSettings {
   std::vector<double> snapshot_settlements = {0.005, 0.01, 0.02, 0.03};  // m
   std::int64_t checkpoint_interval = 0;   // cycles; 0: none
   bool use_node_stiffness = true;         // add the DEM contact stiffness to the clay's mass scaling
+  // Weight of that stiffness in the mass scaling. The DEM's loads act one cycle late, and a lagged spring
+  // k on a mass m stepped by central differences grows by sqrt(1 + k dt^2 / m) per cycle undamped; scaling
+  // the nodal mass for f k keeps that factor at sqrt(1 + 4 / f), which the local damping absorbs.
+  double stiffness_factor = 16.0;
 };
 
 struct UnitCellScene {
