@@ -68,9 +68,11 @@ def supervise(dem, fdm, io_timeout, stops, console, extra_process=None, on_tick=
     interrupt_at = None
     term_at = None
     handled_stops = 0
+    sigint_pending = False
 
     def terminate(alive, reason):
-        nonlocal term_at
+        nonlocal term_at, sigint_pending
+        sigint_pending = False
         console.note(reason)
         for s in alive:
             s.killed_by_us = True
@@ -85,15 +87,20 @@ def supervise(dem, fdm, io_timeout, stops, console, extra_process=None, on_tick=
             break
         now = clock()
         if stops.count > handled_stops:
+            repeated = interrupt_at is not None or stops.count - handled_stops > 1
             handled_stops = stops.count
             if interrupt_at is None:
                 interrupt_at = now
-                if fdm.poll() is None:
+                sigint_pending = fdm.poll() is None
+                if sigint_pending and not repeated:
                     console.note(f"interrupted: asking the FDM side to end the session; waiting up to {grace:g} s "
                                  "(Ctrl-C again to stop both sides at once)")
-                    fdm.send_signal(signal.SIGINT)
-            elif term_at is None:
+            if repeated and term_at is None:
                 terminate(alive, "interrupted again: terminating " + " and ".join(s.name for s in alive))
+        # An MPI rank's pid is known only once it has started: the request waits for it.
+        if sigint_pending and fdm.poll() is None and fdm.pid is not None:
+            fdm.send_signal(signal.SIGINT)
+            sigint_pending = False
         if first_exit is None and len(alive) < len(sides):
             first_exit = now
         if term_at is None:
