@@ -17,7 +17,7 @@ namespace demfdm::protocol {
 class StreamTransport final : public Transport {
  public:
   struct Impl;
-  StreamTransport(std::unique_ptr<Impl> impl);
+  explicit StreamTransport(std::unique_ptr<Impl> impl);  // made by listen_stream / connect_stream
   ~StreamTransport() override;
 
   void send_frame(std::span<const std::byte> frame) override;
