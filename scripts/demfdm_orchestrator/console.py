@@ -28,9 +28,10 @@ class Console:
 
     def _width(self):
         try:
-            return os.get_terminal_size(self.err.fileno()).columns
+            columns = os.get_terminal_size(self.err.fileno()).columns
         except (OSError, ValueError, AttributeError):
-            return 120
+            columns = 0
+        return columns if columns > 0 else 120  # 0: a terminal that does not know its size
 
     def _write(self, stream, text):
         with self._lock:

@@ -546,6 +546,36 @@ class ProgressRunTest(ScratchTestCase):
         self.assertIn("fake fdm: complete", log)
 
 
+    def test_terminal_gets_one_line_redrawn_in_place(self):
+        import pty
+        primary, secondary = pty.openpty()
+        started = time.monotonic()
+        run = subprocess.Popen([CONFIG.demfdm, "run", TINY, "--out", self.out, "--dem-cmd", f"{FAKE} --role dem",
+                                "--fdm-cmd", f"{FAKE} --role fdm --cycles 300 --progress 1 --cycle-time 0.005",
+                                "--no-plots"], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=secondary)
+        os.close(secondary)
+        chunks = []
+        while True:
+            try:
+                data = os.read(primary, 65536)
+            except OSError:  # EIO: the terminal's other end is closed
+                break
+            if not data:
+                break
+            chunks.append(data)
+        os.close(primary)
+        self.assertEqual(run.wait(timeout=30), 0)
+        elapsed = time.monotonic() - started
+        text = b"".join(chunks).decode("utf-8", errors="replace")
+        redraws = text.count("\r\x1b[K")
+        # 300 progress events in about 1.5 s: at most 4 redraws a second (plus the final one and the clearing
+        # around the two echoed lines), and at least one.
+        self.assertGreater(redraws, 1, text)
+        self.assertLessEqual(redraws, 4 * elapsed + 4, text)
+        self.assertRegex(text, r"\(\d+\.\d %\) \[(?=[#.]{20}\])#+\.*\], cycle \d+")
+        self.assertIn("demfdm: done: settlement 5 mm of 5 mm (100.0 %)", text)
+
+
 class ResumeTest(ScratchTestCase):
     def test_resume_relaunches_the_pair_with_resume(self):
         bin_dir = self.fake_bin_dir()
