@@ -38,7 +38,8 @@ what lands in DIR:
   dem.log fdm.log each side's stderr (and stdout lines other than progress events)
   mpirun.log      (mpi transport) mpirun's own messages
   pids.json       pids of the orchestrator and of both sides while they run
-  run.json        the launch settings, reused by `demfdm resume DIR`
+  run.json        the launch settings, reused by `demfdm resume DIR`, and how the last launch ended
+                  ("last_result": exit codes; a negative side code is the signal that ended it)
   plus whatever the servers write there (--out DIR): histories, snapshots, checkpoints, plots.
 
 exit codes (the worst of the two sides; a side ended by a signal counts as 1):
@@ -187,9 +188,25 @@ def _launch(repo_root, plan, no_plots, console):
     run = coupled_run.CoupledRun(plan, console, progress)
     code = run.run()
     console.note(_summary(run, code))
+    _record_result(plan.out_dir, run, code)
     if code == EXIT_OK and not run.interrupted and not no_plots:
         _plot(repo_root, plan.out_dir, console)
     return code
+
+
+def _record_result(out_dir, run, code):
+    """Adds how the last run or resume ended to DIR/run.json, for scripts that look at DIR later."""
+    path = os.path.join(out_dir, RUN_RECORD)
+    try:
+        with open(path, encoding="utf-8") as f:
+            record = json.load(f)
+    except (OSError, ValueError):
+        record = {}
+    if not isinstance(record, dict):
+        record = {}
+    record["last_result"] = {"exit_code": code, "dem_exit": run.dem.poll(), "fdm_exit": run.fdm.poll(),
+                             "interrupted": run.interrupted, "resumed": run.plan.resume}
+    _write_run_record(out_dir, record)
 
 
 def _write_run_record(out_dir, record):

@@ -143,6 +143,8 @@ class CoupledRun:
         """Runs both sides to the end. Returns the worst exit code (a side ended by a signal counts as 1)."""
         plan = self.plan
         append = plan.resume
+        if os.path.exists(self.pids_path):
+            os.unlink(self.pids_path)  # an earlier run's pids must not be taken for this one's
         logs = {label: child_output.LogFile(os.path.join(plan.out_dir, f"{label}.log"), append)
                 for label in ("dem", "fdm")}
         if append:

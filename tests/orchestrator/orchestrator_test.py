@@ -262,6 +262,9 @@ class MockRunTest(ScratchTestCase):
             self.assertIn("mock_fdm: 300 cycles", f.read())
         self.assertIn("[fdm] mock_fdm: 300 cycles", done.stdout)
         self.assertIn("exit 0 (ok); FDM side (mock_fdm): exit 0 (ok) -> exit 0", done.stderr)
+        with open(os.path.join(out, "run.json"), encoding="utf-8") as f:
+            self.assertEqual(json.load(f)["last_result"], {"exit_code": 0, "dem_exit": 0, "fdm_exit": 0,
+                                                           "interrupted": False, "resumed": False})
         self.assertFalse(os.path.exists(os.path.join(out, "demfdm.sock")))
         return done
 
@@ -305,6 +308,9 @@ class PeerLossTest(ScratchTestCase):
         self.assertIn(f"{survivor}: exit 3 (protocol or peer error)", stderr)
         self.assertIn("killed by SIGKILL", stderr)
         self.assertLess(elapsed, self.IO_TIMEOUT + 5.0)
+        with open(os.path.join(self.out, "run.json"), encoding="utf-8") as f:
+            result = json.load(f)["last_result"]
+        self.assertEqual((result["exit_code"], result[f"{victim}_exit"]), (3, -signal.SIGKILL))
 
     def test_dem_killed_fdm_exits_3(self):
         self.kill_side_mid_run("dem")
