@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <utility>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -237,6 +239,42 @@ TEST(AssemblyInvariants, MeasuringDoesNotPerturbTheRun) {
     (void)b.energy_state();
   }
   EXPECT_TRUE(same_state(a, b));
+}
+
+// Removing balls (e.g. trimming a column flush) keeps the contact histories of the pairs that remain.
+TEST(AssemblyInvariants, RemovingBallsKeepsSurvivorHistories) {
+  Model m = busy_run(6, 800);
+  const auto history_by_ids = [](const Model& model) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, double> out;
+    const ContactReport c = model.contacts();
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      if (c.with_wall[k]) continue;
+      const std::uint32_t a = model.balls().id[c.first[k]], b = model.balls().id[c.second[k]];
+      out[{std::min(a, b), std::max(a, b)}] = c.shear_force[k];
+    }
+    return out;
+  };
+  const auto before = history_by_ids(m);
+  double y_cut = 0.0;
+  for (double y : m.balls().y) y_cut = std::max(y_cut, y);
+  y_cut *= 0.5;
+  std::vector<char> keep(m.balls().size());
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = m.balls().y[i] < y_cut;
+  m.remove_balls(keep);
+  m.critical_timestep();  // rebuilds the neighbour list
+  const auto after = history_by_ids(m);
+  std::size_t compared = 0, nonzero = 0;
+  for (const auto& [key, fs] : after) {
+    const auto it = before.find(key);
+    ASSERT_NE(it, before.end());
+    EXPECT_EQ(fs, it->second);
+    ++compared;
+    if (fs != 0.0) ++nonzero;
+  }
+  EXPECT_GT(compared, 50u);
+  EXPECT_GT(nonzero, 20u);
+  EXPECT_LT(after.size(), before.size());
+  EXPECT_NO_THROW(m.run(100));
 }
 
 TEST(AssemblyInvariants, CheckpointRestartContinuesBitwise) {
