@@ -288,10 +288,14 @@ def command_resume(args, repo_root, console):
         raise OrchestratorError(f"resume: {record_path}: unknown transport {transport!r}")
     if transport == "mpi":
         coupled_run.find_mpirun()
-    io_timeout = args.io_timeout if args.io_timeout is not None else record.get("io_timeout",
-                                                                               DEFAULT_IO_TIMEOUT_S)
+    io_timeout = args.io_timeout
+    if io_timeout is None:
+        try:
+            io_timeout = _io_timeout(str(record.get("io_timeout", DEFAULT_IO_TIMEOUT_S)))
+        except argparse.ArgumentTypeError as e:
+            raise OrchestratorError(f"resume: {record_path}: io_timeout: {e}") from None
     _validate_sides(commands, scene, console)
-    plan = coupled_run.RunPlan(out_dir=out_dir, scene=scene, token_file=token_file, io_timeout=float(io_timeout),
+    plan = coupled_run.RunPlan(out_dir=out_dir, scene=scene, token_file=token_file, io_timeout=io_timeout,
                                transport=transport, dem_command=commands["dem"][0],
                                fdm_command=commands["fdm"][0], resume=True)
     return _launch(repo_root, plan, args.no_plots, console)

@@ -8,6 +8,7 @@ A [quick] table holds dotted keys naming values of the same scenario, e.g.
 (nested tables such as `[quick.dem.column]` name the same keys). Each key must exist in the base scenario, so a
 typo cannot silently leave the full-size value in place.
 """
+import os
 import shutil
 import tomllib
 
@@ -108,7 +109,8 @@ def run_scenario_text(source, scenario, quick):
 def write_run_scenario(source, text, destination):
     """Writes DIR/scenario.toml: `text` from run_scenario_text, or a byte copy of `source` when it is None."""
     if text is None:
-        shutil.copyfile(source, destination)
+        if not (os.path.exists(destination) and os.path.samefile(source, destination)):  # a rerun of DIR's own copy
+            shutil.copyfile(source, destination)
     else:
         with open(destination, "w", encoding="utf-8") as f:
             f.write(text)
