@@ -7,8 +7,8 @@ binary protocol. The role is --role, or else the program's name (a link named de
 
 Scenario keys it reads (table [fake]): invalid = ["dem"|"fdm", ...] makes `validate` reject the scene for those
 roles; no_validate = true makes it answer `validate` like a server built before that subcommand.
-Each run writes its command line to OUT/fake_<role>.argv.json; a DEM side that gets SIGINT writes
-OUT/fake_dem.sigint.
+Each run writes its command line to OUT/fake_<role>.argv.json; the FDM side writes OUT/fake_fdm.ready once it
+handles SIGINT; a DEM side that gets SIGINT writes OUT/fake_dem.sigint.
 """
 import argparse
 import json
@@ -137,6 +137,7 @@ def run_fdm(o, token):
         stop = True
 
     signal.signal(signal.SIGINT, request_stop)
+    open(os.path.join(o.out, "fake_fdm.ready"), "w").close()  # Ctrl-C is handled from here on
     address = o.listen or o.connect
     stream = open_socket(address, bool(o.listen), o.io_timeout)
     send(stream, f"hello {token}", address)

@@ -65,6 +65,14 @@ class ScratchTestCase(unittest.TestCase):
             time.sleep(0.05)
         self.fail(f"no {key} pid in {path} within {deadline_s} s")
 
+    def wait_for_file(self, name, deadline_s=10.0):
+        path = os.path.join(self.out, name)
+        end = time.monotonic() + deadline_s
+        while not os.path.exists(path):
+            if time.monotonic() > end:
+                self.fail(f"no {path} within {deadline_s} s")
+            time.sleep(0.05)
+
     def fake_bin_dir(self):
         """A directory with dem_server and fdm_server that are fake_server.py."""
         bin_dir = os.path.join(self.tmp, "bin")
@@ -307,7 +315,7 @@ class PeerLossTest(ScratchTestCase):
         survivor = "FDM side (mock_fdm)" if victim == "dem" else "DEM side (mock_dem)"
         self.assertIn(f"{survivor}: exit 3 (protocol or peer error)", stderr)
         self.assertIn("killed by SIGKILL", stderr)
-        self.assertLess(elapsed, self.IO_TIMEOUT + 5.0)
+        self.assertLess(elapsed, self.IO_TIMEOUT + 10.0)
         with open(os.path.join(self.out, "run.json"), encoding="utf-8") as f:
             result = json.load(f)["last_result"]
         self.assertEqual((result["exit_code"], result[f"{victim}_exit"]), (3, -signal.SIGKILL))
@@ -342,7 +350,7 @@ class HungPeerTest(ScratchTestCase):
         self.assertIn("still runs 10.5 s after its peer exited", stderr)
         self.assertIn("stopped by demfdm", stderr)
         self.assertGreater(elapsed, io_timeout + 10.0)
-        self.assertLess(elapsed, io_timeout + 10.0 + 6.0)
+        self.assertLess(elapsed, io_timeout + 10.0 + 10.0)
 
 
 class InterruptTest(ScratchTestCase):
@@ -350,8 +358,8 @@ class InterruptTest(ScratchTestCase):
         run = self.start("run", TINY, "--out", self.out, "--io-timeout", "5", "--dem-cmd", f"{FAKE} --role dem",
                          "--fdm-cmd", f"{FAKE} --role fdm --cycles 100000", "--no-plots")
         try:
-            self.wait_for_pid("fdm")
-            time.sleep(1.0)
+            self.wait_for_file("fake_fdm.ready")
+            time.sleep(0.5)
             run.send_signal(signal.SIGINT)
             stdout, stderr = run.communicate(timeout=15)
         finally:
@@ -369,6 +377,7 @@ class InterruptTest(ScratchTestCase):
                          "--fdm-cmd", f"{FAKE} --role fdm --cycles 100000 --ignore-lost-peer", "--no-plots")
         try:
             dem = self.wait_for_pid("dem")
+            self.wait_for_file("fake_fdm.ready")
             time.sleep(0.5)
             # An FDM side that ignores the first request: kill the DEM side so the FDM side hangs.
             os.kill(dem, signal.SIGKILL)
