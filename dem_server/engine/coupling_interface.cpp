@@ -139,7 +139,7 @@ CouplingSummary CouplingInterface::summary(bool with_unbalanced_force_ratio) {
     out.plate_reaction_y += w.force_y[g.segments[k]];
   }
   out.max_overlap_ratio = model_.last_cycle().max_overlap_ratio;
-  out.kinetic_energy = model_.energy_state().kinetic;
+  out.kinetic_energy = model_.kinetic_energy();
   out.particle_count = static_cast<std::uint32_t>(model_.balls().size());
   out.contact_count = model_.last_cycle().ball_contacts + model_.last_cycle().wall_contacts;
   if (with_unbalanced_force_ratio) out.unbalanced_force_ratio = model_.unbalanced_force_ratio();

@@ -416,12 +416,18 @@ std::uint64_t Model::settle(double ratio, std::uint64_t max_cycles, std::uint64_
   return done;
 }
 
+double Model::kinetic_energy() const {
+  double kinetic = 0.0;
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    kinetic += 0.5 * balls_.mass[i] * (balls_.vx[i] * balls_.vx[i] + balls_.vy[i] * balls_.vy[i]);
+    if (settings_.features.rotation) kinetic += 0.5 / balls_.inv_inertia[i] * balls_.omega[i] * balls_.omega[i];
+  }
+  return kinetic;
+}
+
 EnergyState Model::energy_state() const {
   EnergyState e;
-  for (std::size_t i = 0; i < balls_.size(); ++i) {
-    e.kinetic += 0.5 * balls_.mass[i] * (balls_.vx[i] * balls_.vx[i] + balls_.vy[i] * balls_.vy[i]);
-    if (settings_.features.rotation) e.kinetic += 0.5 / balls_.inv_inertia[i] * balls_.omega[i] * balls_.omega[i];
-  }
+  e.kinetic = kinetic_energy();
   if (list_.first.size() == history_.shear_force.size()) {
     for (std::size_t p = 0; p < list_.first.size(); ++p) {
       const std::uint32_t i = list_.first[p], j = list_.second[p];

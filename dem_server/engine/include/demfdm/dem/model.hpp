@@ -73,6 +73,8 @@ class Model {
 
   // Measurements (computed on demand).
   EnergyState energy_state() const;
+  // Kinetic energy alone (one pass over the balls; energy_state() also sums the strain over all contacts).
+  double kinetic_energy() const;
   const EnergyBudget& energy_budget() const { return budget_; }
   ContactReport contacts() const;
   // Mean |net force| over balls (contact + body forces) / mean |contact force| over contacts (PFC's ratio).
