@@ -99,8 +99,8 @@ def build_parser(repo_root):
 
     run = sub.add_parser("run", help="validate a scenario and run both sides",
                          formatter_class=argparse.RawDescriptionHelpFormatter,
-                         description="Validates SCENARIO.toml, writes DIR/scenario.toml and DIR/session.token, "
-                                     "launches the DEM side (listening) and the FDM side (connecting), shows "
+                         description="Validates SCENARIO.toml, writes DIR/scenario.toml and DIR/session.token,\n"
+                                     "launches the DEM side (listening) and the FDM side (connecting), shows\n"
                                      "progress and returns the worst exit code.", epilog=EPILOG)
     run.add_argument("scenario", nargs="?", metavar="SCENARIO.toml",
                      help=f"scenario file (default: {DEFAULT_SCENARIO} of this repository)")
