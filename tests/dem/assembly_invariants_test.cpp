@@ -82,8 +82,8 @@ TEST(AssemblyInvariants, EnergyConservedWithoutDissipation) {
   }
   m.settings().local_damping = 0.0;
   const double dt = 0.05 * m.critical_timestep();
-  const std::uint32_t contacts_before = m.last_cycle().ball_contacts;
   const EnergyError err = track_energy(m, dt, 100000);
+  const std::uint32_t contacts_before = m.last_cycle().ball_contacts;
   std::printf("energy conservation (packing, %zu balls, %u contacts): max relative error %.3g, drift %.3g\n",
               m.balls().size(), contacts_before, err.worst, err.drift);
   EXPECT_LT(err.worst, 1e-4);
