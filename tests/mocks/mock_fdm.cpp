@@ -12,6 +12,7 @@
 #include <cstdio>
 
 #include "bore_interface.hpp"
+#include "demfdm/common/stop_signal.hpp"
 #include "demfdm/common/version.hpp"
 #include "demfdm/protocol/fdm_session.hpp"
 #include "demfdm/protocol/server_command_line.hpp"
@@ -98,6 +99,8 @@ class MockFdmHandler final : public FdmSessionHandler {
     }
   }
   void finish(ShutdownReason) override {}
+  // Ctrl-C ends the session in order (SHUTDOWN interrupted), as fdm_server does.
+  bool interrupted() const override { return stop_requested(); }
 
   // Empty when the loads responded as they must.
   std::string verdict() const {
@@ -145,6 +148,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   session.software = fmt::format("mock_fdm ({})", code_version());
+  install_stop_signal_handlers();
   MockFdmHandler handler(s);
   const int code = run_server_session(options, [&](Channel& channel) { drive_fdm_session(channel, handler, session); });
   if (code != 0) return code;

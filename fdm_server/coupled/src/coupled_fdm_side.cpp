@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "demfdm/common/run_metadata.hpp"
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
 #include "demfdm/fdm/coupling.hpp"
@@ -21,6 +23,11 @@ using protocol::BoundaryKind;
 CoupledFdmSide::CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* scenario, Options options)
     : scene_(scene), options_(std::move(options)), cell_(build_clay_unit_cell(scene)) {
   results_ = std::make_unique<UnitCellResults>(options_.out_dir, scene_, scenario);
+  grid_file_ = std::make_unique<H5File>(H5File::create((std::filesystem::path(options_.out_dir) / "fdm.h5").string()));
+  if (scenario) stamp_run_metadata(*grid_file_, *scenario, "fdm");
+  grid_output_ = std::make_unique<fdm_server::FdmGridOutput>(
+      *grid_file_, (std::filesystem::path(options_.out_dir) / "fdm.xdmf").string(), "fdm.h5", cell_.model);
+  grid_output_->snapshot(cell_.model);
   build_interface();
   started_ = last_progress_ = std::chrono::steady_clock::now();
 }
@@ -266,6 +273,7 @@ std::optional<std::string> CoupledFdmSide::snapshot_due(std::uint64_t cycle) {
   if (next_snapshot_ >= s.size() || settlement_ + 1e-15 < s[next_snapshot_]) return std::nullopt;
   while (next_snapshot_ < s.size() && settlement_ + 1e-15 >= s[next_snapshot_]) ++next_snapshot_;
   results_->interface_profile(snapshots_written_++, settlement_, cycle, side_x(), side_y());
+  grid_output_->snapshot(cell_.model);
   return fmt::format("settlement-{:.3f}mm", settlement_ * 1000.0);
 }
 
@@ -322,6 +330,8 @@ void CoupledFdmSide::finish(protocol::ShutdownReason reason) {
                                  : reason == protocol::ShutdownReason::kInterrupted ? "interrupted"
                                                                                      : "failed";
   if (!side_nodes_.empty()) results_->interface_profile(snapshots_written_++, settlement_, cycles_, side_x(), side_y());
+  grid_output_->snapshot(cell_.model);
+  grid_file_->flush();
   results_->write_summary(summarize(completion));
   maybe_progress(cycles_, true);
   if (options_.progress_lines) {
@@ -337,6 +347,7 @@ void CoupledFdmSide::run_alone(double time_step) {
   std::uint64_t cycle = 0;
   while (!stop_requested() && prepare_cycle(cycle + 1, scratch)) {
     ++cycle;
+    (void)snapshot_due(cycle);
     if (!nodes_.empty()) {
       protocol::CycleForces none;
       none.cycle = cycle;

@@ -20,6 +20,7 @@
 #include "demfdm/fdm/checkpoint.hpp"
 #include "demfdm/fdm/measurement.hpp"
 #include "demfdm/fdm/solver.hpp"
+#include "demfdm/fdm_server/fdm_grid_output.hpp"
 #include "demfdm/fdm_server/fdm_scene.hpp"
 
 namespace demfdm::fdm_server {
@@ -28,56 +29,6 @@ namespace {
 
 using fdm::FdmModel;
 
-// Writes one snapshot group and returns its XDMF step.
-XdmfQuadGridStep write_snapshot(H5File& file, const FdmModel& m, std::uint64_t index) {
-  const std::string g = create_snapshot_group(file, index, m.time, static_cast<std::uint64_t>(m.cycle));
-  const std::size_t n = m.nodes.x.size();
-  const auto nz = static_cast<std::size_t>(m.grid.zone_count());
-  std::vector<double> pos(2 * n), disp(3 * n), vel(3 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    pos[2 * i] = m.nodes.x[i];
-    pos[2 * i + 1] = m.nodes.y[i];
-    disp[3 * i] = m.nodes.ux[i];
-    disp[3 * i + 1] = m.nodes.uy[i];
-    disp[3 * i + 2] = 0.0;
-    vel[3 * i] = m.nodes.vx[i];
-    vel[3 * i + 1] = m.nodes.vy[i];
-    vel[3 * i + 2] = 0.0;
-  }
-  std::vector<double> sxx(nz), syy(nz), szz(nz), sxy(nz), exx(nz), eyy(nz), exy(nz);
-  for (std::size_t z = 0; z < nz; ++z) {
-    const auto s = fdm::zone_total_stress(m, static_cast<std::int32_t>(z));
-    sxx[z] = s.xx;
-    syy[z] = s.yy;
-    szz[z] = s.zz;
-    sxy[z] = s.xy;
-    const auto e = fdm::zone_strain(m, static_cast<std::int32_t>(z));
-    exx[z] = e.xx;
-    eyy[z] = e.yy;
-    exy[z] = e.xy;
-  }
-  file.write_dataset(g + "/node_position", pos, {n, 2});
-  file.write_dataset(g + "/displacement", disp, {n, 3});
-  file.write_dataset(g + "/velocity", vel, {n, 3});
-  XdmfQuadGridStep step;
-  step.time = m.time;
-  step.node_positions = xdmf_data_ref(file, g + "/node_position");
-  step.quads = xdmf_data_ref(file, "/grid/zones");
-  step.attributes.push_back({"displacement", XdmfAttributeType::kVector, XdmfCenter::kNode, xdmf_data_ref(file, g + "/displacement")});
-  step.attributes.push_back({"velocity", XdmfAttributeType::kVector, XdmfCenter::kNode, xdmf_data_ref(file, g + "/velocity")});
-  const std::pair<const char*, const std::vector<double>*> cell_fields[] = {
-      {"stress_xx", &sxx}, {"stress_yy", &syy}, {"stress_zz", &szz}, {"stress_xy", &sxy},
-      {"strain_xx", &exx}, {"strain_yy", &eyy}, {"strain_xy", &exy}, {"pore_pressure", &m.zones.pore_pressure}};
-  for (const auto& [name, values] : cell_fields) {
-    file.write_dataset(g + "/" + name, *values, {nz});
-    step.attributes.push_back({name, XdmfAttributeType::kScalar, XdmfCenter::kCell, xdmf_data_ref(file, g + "/" + name)});
-  }
-  file.write_dataset(g + "/plastic_state", m.zones.plastic, {nz});
-  step.attributes.push_back(
-      {"plastic_state", XdmfAttributeType::kScalar, XdmfCenter::kCell, xdmf_data_ref(file, g + "/plastic_state")});
-  file.flush();
-  return step;
-}
 
 constexpr char kRunMagic[16] = "demfdm-fdm-run1";
 
@@ -141,20 +92,6 @@ void run_standalone(const StandaloneOptions& options) {
   file.set_string_attribute("/", "scene_path", options.scene_path);
   file.set_string_attribute("/", "code_version", std::string(code_version()));
   file.set_integer_attribute("/", "scene_hash", static_cast<std::int64_t>(scene.text_hash));
-  file.ensure_group("/grid");
-  {
-    const std::size_t n = m.nodes.x.size();
-    std::vector<double> pos(2 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      pos[2 * i] = m.grid.x[i];
-      pos[2 * i + 1] = m.grid.y[i];
-    }
-    file.write_dataset("/grid/nodes", pos, {n, 2});
-    file.write_dataset("/grid/zones", m.grid.zone_nodes, {static_cast<std::uint64_t>(m.grid.zone_count()), 4});
-    std::vector<std::uint8_t> model(m.zones.model.size());
-    for (std::size_t z = 0; z < model.size(); ++z) model[z] = static_cast<std::uint8_t>(m.zones.model[z]);
-    file.write_dataset("/grid/zone_model", model, {model.size()});
-  }
   std::vector<std::string> columns = {"cycle", "time", "unbalanced_ratio", "max_displacement"};
   for (const auto& b : scene.boundaries) {
     columns.push_back("reaction_x:" + b.name);
@@ -173,12 +110,8 @@ void run_standalone(const StandaloneOptions& options) {
     history.append(row);
   };
 
-  std::vector<XdmfQuadGridStep> steps;
-  const std::string xdmf_path = (std::filesystem::path(options.out_dir) / "fdm.xdmf").string();
-  auto snapshot = [&] {
-    steps.push_back(write_snapshot(file, m, steps.size()));
-    write_text_file_atomically(xdmf_path, quad_grid_series_xdmf(h5_name, "fdm", steps));
-  };
+  FdmGridOutput grid_output(file, (std::filesystem::path(options.out_dir) / "fdm.xdmf").string(), h5_name, m);
+  auto snapshot = [&] { grid_output.snapshot(m); };
   snapshot();
 
   std::uint64_t planned = 0;

@@ -9,6 +9,8 @@
 #include "demfdm/fdm_coupled/clay_unit_cell.hpp"
 #include "demfdm/fdm_coupled/unit_cell_results.hpp"
 #include "demfdm/fdm_coupled/unit_cell_scene.hpp"
+#include "demfdm/common/h5_file.hpp"
+#include "demfdm/fdm_server/fdm_grid_output.hpp"
 #include "demfdm/protocol/fdm_session.hpp"
 
 namespace demfdm::fdm_coupled {
@@ -64,6 +66,8 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   Options options_;
   ClayUnitCell cell_;
   std::unique_ptr<UnitCellResults> results_;
+  std::unique_ptr<H5File> grid_file_;                         // fdm.h5: the clay's grid fields
+  std::unique_ptr<fdm_server::FdmGridOutput> grid_output_;
   protocol::InterfaceDefinition definition_;
   std::vector<ProtocolNode> nodes_;
   std::vector<std::size_t> side_nodes_;   // protocol node indices of the column side, bottom to top
