@@ -49,7 +49,10 @@ class NonOverlappingPlacer {
       : x0_(x0), y0_(y0), cell_(2.0 * rmax) {
     nx_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((x1 - x0) / cell_)));
     ny_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((y1 - y0) / cell_)));
-    if (nx_ * ny_ > 50'000'000) throw std::invalid_argument("placement region too large for the grain size");
+    if (nx_ * ny_ > 4'000'000) {
+      throw std::invalid_argument(fmt::format("placement region of {} x {} cells is too large for the grain size",
+                                              nx_, ny_));
+    }
     cells_.resize(nx_ * ny_);
     for (std::size_t i = 0; i < existing.size(); ++i) {
       if (existing.radius[i] <= rmax) insert(existing.x[i], existing.y[i], existing.radius[i]);

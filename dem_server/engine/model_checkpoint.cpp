@@ -1,5 +1,6 @@
 // Checkpoint of a Model: every array and scalar that the next cycle reads, so a restarted run continues
 // bitwise identically. Binary, little-endian hosts only (checked), with a magic tag and a format version.
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <istream>
@@ -42,17 +43,28 @@ class Writer {
 
 class Reader {
  public:
-  explicit Reader(std::istream& in) : in_(in) {}
+  // Knows how many bytes are left, so a corrupt length is refused before anything is allocated.
+  explicit Reader(std::istream& in) : in_(in) {
+    const auto here = in.tellg();
+    in.seekg(0, std::ios::end);
+    const auto end = in.tellg();
+    in.seekg(here);
+    remaining_ = (here >= 0 && end >= here) ? static_cast<std::uint64_t>(end - here) : kMaxArray;
+  }
   template <typename T>
   void pod(T& v) {
     in_.read(reinterpret_cast<char*>(&v), sizeof(T));
     if (!in_) throw std::runtime_error("checkpoint: truncated file");
+    remaining_ -= std::min<std::uint64_t>(remaining_, sizeof(T));
   }
   template <typename T>
   void vec(std::vector<T>& v) {
     std::uint64_t n = 0;
     pod(n);
-    if (n > kMaxArray / sizeof(T)) throw std::runtime_error("checkpoint: corrupt array length");
+    if (n > kMaxArray / sizeof(T) || n * sizeof(T) > remaining_) {
+      throw std::runtime_error("checkpoint: corrupt array length");
+    }
+    remaining_ -= n * sizeof(T);
     v.resize(n);
     if (n > 0) in_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
     if (!in_) throw std::runtime_error("checkpoint: truncated file");
@@ -60,7 +72,8 @@ class Reader {
   void str(std::string& s) {
     std::uint64_t n = 0;
     pod(n);
-    if (n > (1u << 20)) throw std::runtime_error("checkpoint: corrupt string length");
+    if (n > (1u << 20) || n > remaining_) throw std::runtime_error("checkpoint: corrupt string length");
+    remaining_ -= n;
     s.resize(n);
     in_.read(s.data(), static_cast<std::streamsize>(n));
     if (!in_) throw std::runtime_error("checkpoint: truncated file");
@@ -68,6 +81,7 @@ class Reader {
 
  private:
   std::istream& in_;
+  std::uint64_t remaining_ = 0;
 };
 
 template <typename IO, typename Balls>

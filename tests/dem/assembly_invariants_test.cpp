@@ -298,6 +298,20 @@ TEST(AssemblyInvariants, CorruptCheckpointIsRejected) {
   const std::string text = file.str();
   std::stringstream truncated(text.substr(0, text.size() / 2));
   EXPECT_THROW(Model::load(truncated), std::runtime_error);
+  // A corrupt array length (the ball material count, right after the magic and the settings) is refused
+  // before allocating, not with std::bad_alloc.
+  std::string corrupt = text;
+  const std::uint64_t huge = std::uint64_t{1} << 40;
+  std::memcpy(corrupt.data() + 8 + sizeof(ModelSettings), &huge, sizeof huge);
+  std::stringstream bad_length(corrupt);
+  try {
+    Model::load(bad_length);
+    FAIL() << "a corrupt length was accepted";
+  } catch (const std::bad_alloc&) {
+    FAIL() << "a corrupt length reached the allocator";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupt"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
