@@ -25,9 +25,18 @@ std::uint64_t get_u64(std::istream& in, const std::string& path) {
   return v;
 }
 
+// Bytes from the read position to the end: a corrupt length is refused before anything is allocated.
+std::uint64_t bytes_left(std::istream& in) {
+  const auto here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(here);
+  return (here >= 0 && end >= here) ? static_cast<std::uint64_t>(end - here) : 0;
+}
+
 std::string get_string(std::istream& in, const std::string& path) {
   const std::uint64_t n = get_u64(in, path);
-  if (n > kMaxBytes) throw std::runtime_error("run checkpoint " + path + " is corrupt (length)");
+  if (n > kMaxBytes || n > bytes_left(in)) throw std::runtime_error("run checkpoint " + path + " is corrupt (length)");
   std::string s(n, '\0');
   in.read(s.data(), static_cast<std::streamsize>(n));
   if (!in) throw std::runtime_error("run checkpoint " + path + " is truncated");
@@ -87,7 +96,9 @@ RunCheckpoint read_run_checkpoint(const std::string& path) {
   c.loading_start_cycle = get_u64(in, path);
   c.random_state = get_string(in, path);
   const std::uint64_t n = get_u64(in, path);
-  if (n > kMaxBytes / sizeof(double)) throw std::runtime_error("run checkpoint " + path + " is corrupt (length)");
+  if (n > kMaxBytes / sizeof(double) || n * sizeof(double) > bytes_left(in)) {
+    throw std::runtime_error("run checkpoint " + path + " is corrupt (length)");
+  }
   c.scene_state.resize(n);
   in.read(reinterpret_cast<char*>(c.scene_state.data()), static_cast<std::streamsize>(n * sizeof(double)));
   if (!in) throw std::runtime_error("run checkpoint " + path + " is truncated");
