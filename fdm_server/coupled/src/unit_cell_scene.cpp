@@ -107,7 +107,7 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
                       RealRange::positive());
     s.coupling.checkpoint_interval = c->integer("checkpoint_interval", 0, IntegerRange::closed(0, 1'000'000'000));
     s.coupling.use_node_stiffness = c->boolean("use_node_stiffness", true);
-    s.coupling.stiffness_factor = c->real("stiffness_factor", 16.0, RealRange::closed(1.0, 1.0e6));
+    s.coupling.stiffness_factor = c->real("stiffness_factor", 512.0, RealRange::closed(1.0, 1.0e6));
   }
   root.finish();
   return s;

@@ -48,8 +48,10 @@ struct CouplingSettings {
   bool use_node_stiffness = true;         // add the DEM contact stiffness to the clay's mass scaling
   // Weight of that stiffness in the mass scaling. The DEM's loads act one cycle late, and a lagged spring
   // k on a mass m stepped by central differences grows by sqrt(1 + k dt^2 / m) per cycle undamped; scaling
-  // the nodal mass for f k keeps that factor at sqrt(1 + 4 / f), which the local damping absorbs.
-  double stiffness_factor = 16.0;
+  // the nodal mass for f k keeps that factor at sqrt(1 + 4 / f), which the local damping absorbs. The DEM's
+  // node stiffness counts only the wall contacts, not the column behind them: measured on the stone-column
+  // cell, f = 64 still let the exchange grow, f = 512 did not (the price: heavier, slower interface nodes).
+  double stiffness_factor = 512.0;
 };
 
 struct UnitCellScene {
