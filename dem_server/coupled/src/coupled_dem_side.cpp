@@ -37,6 +37,7 @@ CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root) {
   s.overfill = column.real("overfill", 0.1, RealRange::closed(0.0, 0.5));
   s.radius_expansion = column.string("method", "radius_expansion", {"radius_expansion", "deposition"}) == "radius_expansion";
   s.target_porosity = column.real("target_porosity", 0.16, RealRange::open(0.08, 0.5));
+  s.release_shrink = column.real("release_shrink", 0.002, RealRange::closed_open(0.0, 0.1));
   s.history_interval = static_cast<std::uint64_t>(column.integer("history_interval", 100, IntegerRange::closed(1, 1000000)));
   root.finish();
   return s;
@@ -134,6 +135,23 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
   interface_->reset_node_positions(d.node_x, d.node_y);
   model_->settle(spec.settle_ratio, spec.max_settle_cycles);
   }
+  // Floor of the stiffness reported per node: the stiffness the node would carry with its walls fully
+  // covered by grains (kn_wall per grain diameter of tributary length). Without it a node whose first
+  // contact forms is still light in the FDM's mass scaling when that contact's force arrives (one cycle late),
+  // and the exchange starts to ring.
+  {
+    const double mean_diameter = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
+    stiffness_floor_.assign(d.node_count(), 0.0);
+    for (std::size_t j = 0; j < d.segment_count(); ++j) {
+      const auto k = d.segment_boundary[j];
+      if (k != protocol::BoundaryKind::kColumnSide && k != protocol::BoundaryKind::kColumnBase) continue;
+      const auto a = d.segment_a[j], b = d.segment_b[j];
+      const double length = std::hypot(d.node_x[b] - d.node_x[a], d.node_y[b] - d.node_y[a]);
+      const double share = 0.5 * scene_.common.wall.kn * length / mean_diameter;
+      stiffness_floor_[a] += share;
+      stiffness_floor_[b] += share;
+    }
+  }
   output_ = std::make_unique<dem_server::DemOutput>(
       out_dir_, scenario_,
       std::vector<std::string>{"cycle", "time", "wall_force_x", "wall_force_y", "plate_reaction_y", "kinetic_energy",
@@ -155,6 +173,9 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
   out.has_stiffness = stiffness_;
   if (stiffness_) {
     interface_->node_stiffness(out.node_stiffness);
+    for (std::size_t i = 0; i < out.node_stiffness.size(); ++i) {
+      out.node_stiffness[i] = std::max(out.node_stiffness[i], stiffness_floor_[i]);
+    }
   } else {
     out.node_stiffness.clear();
   }
@@ -184,6 +205,9 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
 
 void CoupledDemSide::build_by_radius_expansion(double x0, double x1, double y0, double y1) {
   const auto& dep = scene_.deposition;
+  // Growing radii overlap the softer walls transiently: the run's overlap limit applies once the column is built.
+  const double overlap_limit = model_->settings().max_overlap_ratio;
+  model_->settings().max_overlap_ratio = std::max(overlap_limit, 0.5);
   const std::vector<double> zero(interface_->node_count(), 0.0);
   interface_->set_node_velocities(zero, zero);
   for (int layer = 0; layer < dep.layers; ++layer) {
@@ -200,7 +224,9 @@ void CoupledDemSide::build_by_radius_expansion(double x0, double x1, double y0, 
     spec.max_balls = dep.max_balls;
     dem::generate_by_radius_expansion(*model_, spec, *random_);
   }
+  if (scene_.release_shrink > 0.0) model_->scale_radii(1.0 - scene_.release_shrink);
   model_->settle(dep.settle_ratio, dep.max_settle_cycles);
+  model_->settings().max_overlap_ratio = overlap_limit;
 }
 
 protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::CheckpointRequest& r) {

@@ -30,6 +30,9 @@ struct CoupledDemScene {
   // (assembly_generation.hpp), closer to construction but loose and arching in a narrow bore.
   bool radius_expansion = true;
   double target_porosity = 0.16;
+  // After growing, radii shrink by this fraction to release the stress the growth locked in against the
+  // walls (a column at rest is loaded by its own weight only); the column then settles under gravity.
+  double release_shrink = 0.002;
 };
 CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root);
 
@@ -61,6 +64,7 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   std::unique_ptr<dem_server::DemOutput> output_;
   std::unique_ptr<dem::RandomStream> random_;
   bool stiffness_ = false;
+  std::vector<double> stiffness_floor_;  // per node: the wall-contact stiffness of a fully covered wall
   double wall_fx_ = 0.0, wall_fy_ = 0.0;
   bool finished_ = false;
 };
