@@ -16,7 +16,7 @@ namespace demfdm::dem {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "checkpoints are written little-endian");
-constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'K', 'P', 'T', '1'};
+constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'K', 'P', 'T', '2'};
 constexpr std::uint64_t kMaxArray = std::uint64_t{1} << 34;  // refuse absurd lengths from a corrupt file
 
 class Writer {
@@ -84,6 +84,16 @@ class Reader {
   std::uint64_t remaining_ = 0;
 };
 
+// Field by field: the struct has padding, whose bytes are indeterminate and must not reach the file.
+template <typename IO, typename Settings>
+void settings_io(IO& io, Settings& s) {
+  io.pod(s.gravity_x); io.pod(s.gravity_y); io.pod(s.thickness); io.pod(s.local_damping); io.pod(s.skin);
+  io.pod(s.timestep); io.pod(s.safety_factor); io.pod(s.force_timestep); io.pod(s.spatial_sort);
+  io.pod(s.features.rotation); io.pod(s.features.shear); io.pod(s.features.rolling); io.pod(s.features.viscous);
+  io.pod(s.features.energy);
+  io.pod(s.max_overlap_ratio); io.pod(s.stability_check_interval); io.pod(s.energy_growth_tolerance);
+}
+
 template <typename IO, typename Balls>
 void balls_io(IO& io, Balls& b) {
   io.vec(b.id);
@@ -132,7 +142,7 @@ void neighbours_io(IO& io, List& l) {
 void Model::save(std::ostream& out) const {
   Writer w(out);
   out.write(kMagic, sizeof kMagic);
-  w.pod(settings_);
+  settings_io(w, settings_);
   w.vec(ball_materials_);
   w.vec(wall_materials_);
   balls_io(w, balls_);
@@ -171,7 +181,7 @@ Model Model::load(std::istream& in) {
   }
   Reader r(in);
   ModelSettings settings;
-  r.pod(settings);
+  settings_io(r, settings);
   std::vector<BallMaterial> ball_materials;
   std::vector<WallMaterial> wall_materials;
   r.vec(ball_materials);

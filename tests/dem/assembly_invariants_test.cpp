@@ -298,11 +298,12 @@ TEST(AssemblyInvariants, CorruptCheckpointIsRejected) {
   const std::string text = file.str();
   std::stringstream truncated(text.substr(0, text.size() / 2));
   EXPECT_THROW(Model::load(truncated), std::runtime_error);
-  // A corrupt array length (the ball material count, right after the magic and the settings) is refused
+  // A corrupt array length (the ball material count, right after the magic and the settings fields) is refused
   // before allocating, not with std::bad_alloc.
   std::string corrupt = text;
   const std::uint64_t huge = std::uint64_t{1} << 40;
-  std::memcpy(corrupt.data() + 8 + sizeof(ModelSettings), &huge, sizeof huge);
+  const std::size_t settings_bytes = 7 * sizeof(double) + 7 * sizeof(bool) + 2 * sizeof(double) + sizeof(std::uint32_t);
+  std::memcpy(corrupt.data() + 8 + settings_bytes, &huge, sizeof huge);
   std::stringstream bad_length(corrupt);
   try {
     Model::load(bad_length);
