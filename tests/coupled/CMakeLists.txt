@@ -1,0 +1,14 @@
+# End-to-end coupled runs (small cell) under ctest: python3 from Debian (h5py, numpy) drives scripts/demfdm.
+set(coupled_env
+  DEMFDM_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+  DEMFDM_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+  DEMFDM_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none)
+foreach(suite CoupledRun SwappedSide KilledServer BadScenario)
+  add_test(NAME coupled.${suite}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/coupled_test.py -v ${suite}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(coupled.${suite} PROPERTIES ENVIRONMENT "${coupled_env}" TIMEOUT 600)
+endforeach()
+# The coupled suites share the servers' binaries only; each writes its own folders.

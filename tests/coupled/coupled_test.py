@@ -1,0 +1,215 @@
+#!/usr/bin/python3
+"""End-to-end tests of the coupled unit cell: dem_server + fdm_server launched by scripts/demfdm on a small
+cell (tests/coupled/small_cell.toml, a few hundred particles, a few seconds).
+
+Checked: action = reaction every cycle (the loads the FDM side received are the ones the DEM walls carry,
+bit for bit, and the nodal forces it applied add up to them to round-off); the load-settlement curve rises;
+the stress concentration ratio exceeds 1; the column bulges most in its upper half; TCP, Unix sockets and MPI
+give the same history bit for bit; the mock DEM side can replace the real one; killing either server mid-run
+leaves the other exiting 3 and results.h5 readable; bad scenarios exit 2 naming the key.
+
+Environment: DEMFDM_SOURCE_DIR (repository), DEMFDM_BIN_DIR (build/bin), DEMFDM_WORK_DIR (scratch).
+"""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import unittest
+
+import h5py
+import numpy as np
+
+SOURCE = os.environ["DEMFDM_SOURCE_DIR"]
+BIN = os.environ["DEMFDM_BIN_DIR"]
+WORK = os.environ.get("DEMFDM_WORK_DIR", os.getcwd())
+DEMFDM = [sys.executable, os.path.join(SOURCE, "scripts", "demfdm")]
+SCENE = os.path.join(SOURCE, "tests", "coupled", "small_cell.toml")
+
+
+def run_cell(name, *extra, scene=SCENE, timeout=240):
+    out = os.path.join(WORK, name)
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = DEMFDM + ["run", scene, "--out", out, "--no-plots", "--bin-dir", BIN, "--io-timeout", "10", *extra]
+    p = subprocess.run(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                       timeout=timeout)
+    return p, out
+
+
+def history(path, group="/history"):
+    with h5py.File(path, "r") as f:
+        return {k: f[group][k][()] for k in f[group].keys()}
+
+
+class CoupledRun(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.proc, cls.out = run_cell("tcp", "--transport", "tcp")
+
+    def test_run_succeeds(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr[-3000:])
+        for f in ("results.h5", "summary.json", "dem.h5", "dem.xmf", "fdm.h5", "fdm.xdmf"):
+            self.assertTrue(os.path.exists(os.path.join(self.out, f)), f)
+
+    def test_action_equals_reaction_every_cycle(self):
+        fdm = history(os.path.join(self.out, "results.h5"))
+        dem = history(os.path.join(self.out, "dem.h5"))
+        # Both sides record every cycle in this scene; align on the cycle number.
+        dem_rows = {int(c): i for i, c in enumerate(dem["cycle"])}
+        matched = 0
+        for i, c in enumerate(fdm["cycle"]):
+            j = dem_rows.get(int(c))
+            if j is None:
+                continue
+            matched += 1
+            # What the FDM side received is exactly what the DEM walls carry.
+            self.assertEqual(fdm["segment_force_x"][i], dem["wall_force_x"][j], f"cycle {c}")
+            self.assertEqual(fdm["segment_force_y"][i], dem["wall_force_y"][j], f"cycle {c}")
+            # The nodal forces applied to the clay add up to it (force-and-moment split), to round-off.
+            scale = 1.0 + abs(fdm["segment_force_x"][i]) + abs(fdm["segment_force_y"][i])
+            self.assertLess(abs(fdm["interface_force_x"][i] - fdm["segment_force_x"][i]), 1e-12 * scale)
+            self.assertLess(abs(fdm["interface_force_y"][i] - fdm["segment_force_y"][i]), 1e-12 * scale)
+        self.assertGreater(matched, 1000)
+        self.assertGreater(np.max(np.abs(fdm["segment_force_x"])), 1.0)  # the walls were loaded
+
+    def test_load_settlement_curve_rises(self):
+        h = history(os.path.join(self.out, "results.h5"))
+        s, q = h["settlement"], h["stress_total"]
+        target = s[-1]
+        self.assertAlmostEqual(target, 0.002, places=12)
+        q_half = np.interp(0.5 * target, s, q)
+        q_quarter = np.interp(0.25 * target, s, q)
+        self.assertGreater(q_quarter, 0.0)
+        self.assertGreater(q_half, q_quarter)
+        self.assertGreater(q[-1], q_half)
+        # Total = column + clay (loads over the plane-strain widths).
+        with h5py.File(os.path.join(self.out, "results.h5"), "r") as f:
+            B = f["/geometry"].attrs["cell_half_width"]
+            b = f["/geometry"].attrs["column_half_width"]
+        np.testing.assert_allclose(q * B, h["stress_column"] * b + h["stress_clay"] * (B - b), rtol=1e-12, atol=1e-9)
+
+    def test_stress_concentration_and_bulging(self):
+        with open(os.path.join(self.out, "summary.json")) as f:
+            s = json.load(f)
+        self.assertEqual(s["completion"], "complete")
+        self.assertGreater(s["stress_concentration_ratio"], 1.0)
+        self.assertGreater(s["max_bulging_m"], 0.0)
+        with h5py.File(os.path.join(self.out, "results.h5"), "r") as f:
+            L = f["/geometry"].attrs["column_length"]
+        self.assertLess(s["depth_of_max_bulging_m"], 0.5 * L, "bulging largest in the upper half of the column")
+
+    def test_other_transports_give_the_same_history(self):
+        reference = history(os.path.join(self.out, "results.h5"))
+        for transport in ("unix", "mpi"):
+            with self.subTest(transport=transport):
+                p, out = run_cell(transport, "--transport", transport)
+                self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+                h = history(os.path.join(out, "results.h5"))
+                self.assertEqual(sorted(h), sorted(reference))
+                for k in reference:
+                    np.testing.assert_array_equal(h[k], reference[k], err_msg=f"{transport}: /history/{k}")
+
+
+class SwappedSide(unittest.TestCase):
+    def test_mock_dem_replaces_dem_server(self):
+        p, out = run_cell("mock", "--dem-cmd", os.path.join(BIN, "mock_dem"))
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        h = history(os.path.join(out, "results.h5"))
+        self.assertAlmostEqual(h["settlement"][-1], 0.002, places=12)
+        self.assertGreater(h["stress_column"][-1], 0.0)
+
+
+class KilledServer(unittest.TestCase):
+    def slow_scene(self):
+        # The small cell loaded slowly enough to be killed mid-run.
+        with open(SCENE) as f:
+            text = f.read()
+        text = text.replace("footing_velocity = 0.3", "footing_velocity = 0.003")
+        path = os.path.join(WORK, "slow_cell.toml")
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def kill_one(self, name, side):
+        out = os.path.join(WORK, name)
+        shutil.rmtree(out, ignore_errors=True)
+        cmd = DEMFDM + ["run", self.slow_scene(), "--out", out, "--no-plots", "--bin-dir", BIN, "--io-timeout", "5"]
+        p = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        pids = os.path.join(out, "pids.json")
+        deadline = time.time() + 60
+        victim = None
+        while time.time() < deadline and victim is None:
+            time.sleep(0.2)
+            try:
+                with open(pids) as f:
+                    victim = json.load(f).get(side)
+            except (OSError, ValueError):
+                pass
+        self.assertIsNotNone(victim, "no pids.json")
+        # Let the run get going (past the column's construction and into the cycles).
+        time.sleep(4.0)
+        os.kill(victim, signal.SIGKILL)
+        _, err = p.communicate(timeout=60)
+        self.assertEqual(p.returncode, 3, err[-3000:])
+        return out, err
+
+    def test_kill_dem_server(self):
+        out, err = self.kill_one("kill_dem", "dem")
+        self.assertIn("exit 3", err.replace("exited 3", "exit 3").replace("code 3", "exit 3"))
+        h = history(os.path.join(out, "results.h5"))  # readable up to the last flushed row
+        self.assertGreater(len(h["cycle"]), 0)
+
+    def test_kill_fdm_server(self):
+        out, _ = self.kill_one("kill_fdm", "fdm")
+        with open(os.path.join(out, "run.json")) as f:
+            result = json.load(f)["last_result"]
+        text = json.dumps(result)
+        self.assertIn("3", text)
+        h = history(os.path.join(out, "dem.h5"))
+        self.assertGreater(len(h["cycle"]), 0)
+        with h5py.File(os.path.join(out, "results.h5"), "r") as f:  # flushed rows of the killed side survive
+            self.assertIn("history", f)
+
+
+class BadScenario(unittest.TestCase):
+    def check(self, name, old, new, key):
+        with open(SCENE) as f:
+            text = f.read()
+        self.assertIn(old, text)
+        path = os.path.join(WORK, f"bad_{name}.toml")
+        with open(path, "w") as f:
+            f.write(text.replace(old, new))
+        p = subprocess.run(DEMFDM + ["validate", path, "--bin-dir", BIN], stdin=subprocess.DEVNULL,
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        self.assertIn(key, p.stderr)
+        out = os.path.join(WORK, f"bad_{name}_run")
+        shutil.rmtree(out, ignore_errors=True)
+        r = subprocess.run(DEMFDM + ["run", path, "--out", out, "--no-plots", "--bin-dir", BIN],
+                           stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn(key, r.stderr)
+
+    def test_unknown_key(self):
+        self.check("unknown", "cohesion = 15.0e3", "cohesion = 15.0e3\ncohesoin = 1.0", "clay.mohr_coulomb.cohesoin")
+
+    def test_wrong_type(self):
+        self.check("type", "height = 0.1", 'height = "tall"', "cell.height")
+
+    def test_out_of_range(self):
+        self.check("range", "poisson = 0.3", "poisson = 0.7", "clay.mohr_coulomb.poisson")
+
+    def test_dem_key_out_of_range(self):
+        self.check("dem_range", "friction = 0.6", "friction = -1.0", "dem.ball.friction")
+
+    def test_missing_file(self):
+        p = subprocess.run(DEMFDM + ["run", os.path.join(WORK, "no_such.toml"), "--out", os.path.join(WORK, "x"),
+                                     "--bin-dir", BIN], capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("no_such.toml", p.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
