@@ -94,6 +94,7 @@ void run_bench(benchmark::State& state, const std::string& file, int tiles, cons
 void BM_Pack5k(benchmark::State& s) { run_bench(s, "pack5k.txt.gz", 1, {}, 2000); }
 void BM_Pack20k(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {}, 2000); }
 void BM_Pack100k(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 5, {}, 2000); }
+void BM_Pack20k_Reference(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {}, 500); }
 void BM_Pack20k_NoRotation(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {.rotation = false}, 500); }
 void BM_Pack20k_NoShearHistory(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {.shear = false}, 500); }
 void BM_Pack20k_Rolling(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1, {.rolling = true}, 500); }
@@ -108,6 +109,8 @@ void BM_Pack20k_ShuffledNoSpatialSort(benchmark::State& s) {
 BENCHMARK(BM_Pack5k)->Iterations(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k)->Iterations(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack100k)->Iterations(2000)->Unit(benchmark::kMillisecond);
+// The variants run like the reference (500 warm-up steps, 3000 timed): compare them with it.
+BENCHMARK(BM_Pack20k_Reference)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_NoRotation)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_NoShearHistory)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_Rolling)->Iterations(3000)->Unit(benchmark::kMillisecond);
