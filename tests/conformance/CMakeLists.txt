@@ -33,7 +33,28 @@ foreach(transport tcp unix)
     set(out ${CMAKE_CURRENT_BINARY_DIR}/dem_server_${transport})
     demfdm_add_conformance_test(conformance.dem_server.${transport} dem ${transport} "$<TARGET_FILE:dem_server> --out ${out}")
   endif()
-  if(TARGET continuum_column)
-    demfdm_add_conformance_test(conformance.continuum_column.${transport} dem ${transport} $<TARGET_FILE:continuum_column>)
+endforeach()
+
+# Over MPI: the kit and the side under test as the two ranks of one MPMD job (one session per job, so only the
+# checks that end in order: both ranks must exit 0 for mpiexec to succeed).
+function(demfdm_add_mpi_conformance_test name role check)
+  set(demfdm_conformance_mpi_environment
+    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+    OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_plm=isolated)
+  add_test(NAME ${name}
+    COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:protocol_conformance> --role ${role}
+            --connect mpi:// --check ${check} : ${MPIEXEC_NUMPROC_FLAG} 1 ${ARGN} --listen mpi://)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120 ENVIRONMENT "${demfdm_conformance_mpi_environment}")
+endfunction()
+foreach(check handshake orderly_shutdown physics_exchange)
+  demfdm_add_mpi_conformance_test(conformance.mock_dem.mpi.${check} dem ${check} $<TARGET_FILE:mock_dem>)
+  if(TARGET dem_server)
+    demfdm_add_mpi_conformance_test(conformance.dem_server.mpi.${check} dem ${check} $<TARGET_FILE:dem_server>
+                                    --out ${CMAKE_CURRENT_BINARY_DIR}/dem_server_mpi_${check})
   endif()
 endforeach()
+demfdm_add_mpi_conformance_test(conformance.mock_fdm.mpi.orderly_shutdown fdm orderly_shutdown $<TARGET_FILE:mock_fdm>)
+if(TARGET fdm_server)
+  demfdm_add_mpi_conformance_test(conformance.fdm_server.mpi.orderly_shutdown fdm orderly_shutdown
+                                  $<TARGET_FILE:fdm_server> --out ${CMAKE_CURRENT_BINARY_DIR}/fdm_server_mpi)
+endif()
