@@ -41,6 +41,7 @@ def main():
     with h5py.File(os.path.join(OUT, "results.h5"), "r") as f:
         g = f["/geometry"].attrs
         a = g["column_half_width"] / g["cell_half_width"]
+        g_B = g["cell_half_width"] * g["thickness"]
         H = g["height"]
         h = f["/history"]
         eps = h["settlement"][-1] / H
@@ -54,6 +55,17 @@ def main():
     n_err = (sc / ss) / n_exact - 1
     print(f"a = {a:.4f}, eps = {eps:.3e}: q = {q:.2f} Pa (exact {Meq * eps:.2f}, error {q_err * 100:+.3f} %), "
           f"n = {sc / ss:.4f} (exact {n_exact:.4f}, error {n_err * 100:+.3f} %), final ratio {ratio:.1e}")
+    # Monolithic: the same cell in one FDM grid (standalone scene, column zones elastic).
+    mono = os.path.abspath("elastic_monolithic")
+    m = subprocess.run([os.path.join(BIN, "fdm_server"), "run",
+                        os.path.join(SOURCE, "scenarios", "elastic_unit_cell_monolithic.toml"), "--out", mono, "--quiet"],
+                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=200)
+    assert m.returncode == 0, m.stderr[-2000:]
+    with h5py.File(os.path.join(mono, "fdm.h5"), "r") as f:
+        q_mono = -f["/history"]["reaction_y:plate"][-1] / g_B
+    mono_err = q / q_mono - 1
+    print(f"monolithic q = {q_mono:.2f} Pa; coupled - monolithic: {mono_err * 100:+.3f} %")
+    assert abs(mono_err) < 0.01, mono_err
     assert ratio < 1e-5, f"not in equilibrium: ratio {ratio}"
     assert abs(q_err) < 0.005, q_err
     assert abs(n_err) < 0.005, n_err
