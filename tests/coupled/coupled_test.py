@@ -74,6 +74,18 @@ class CoupledRun(unittest.TestCase):
         self.assertGreater(matched, 1000)
         self.assertGreater(np.max(np.abs(fdm["segment_force_x"])), 1.0)  # the walls were loaded
 
+    def test_column_energy_budget_closes(self):
+        # Work done on the column by its walls (the clay and the footing) and by gravity equals what it stores
+        # (kinetic, contact strain) plus what it dissipates (slip, dashpots, local damping), over the whole run.
+        d = history(os.path.join(self.out, "dem.h5"))
+        work = d["wall_work"] + d["body_work"]
+        lost = d["friction_dissipation"] + d["viscous_dissipation"] + d["damping_dissipation"]
+        stored = d["kinetic_energy"] + d["strain_energy"]
+        residual = (work - work[0]) - (lost - lost[0]) - (stored - stored[0])
+        total = work[-1] - work[0]
+        self.assertGreater(total, 0.0, "the footing and the clay do work on the column")
+        self.assertLess(np.max(np.abs(residual)), 1e-3 * total)
+
     def test_load_settlement_curve_rises(self):
         h = history(os.path.join(self.out, "results.h5"))
         s, q = h["settlement"], h["stress_total"]

@@ -152,10 +152,17 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
       stiffness_floor_[b] += share;
     }
   }
-  output_ = std::make_unique<dem_server::DemOutput>(
-      out_dir_, scenario_,
-      std::vector<std::string>{"cycle", "time", "wall_force_x", "wall_force_y", "plate_reaction_y", "kinetic_energy",
-                               "max_overlap_ratio", "contacts"});
+  std::vector<std::string> columns{"cycle", "time", "wall_force_x", "wall_force_y", "plate_reaction_y",
+                                   "kinetic_energy", "max_overlap_ratio", "contacts"};
+  if (model_->settings().features.energy) {
+    // Energy budget (dem.energy_tracking = true): work of the walls (the clay and the footing) and of gravity
+    // against what is stored (kinetic, contact strain) and dissipated (slip, dashpots, local damping).
+    for (const char* c : {"wall_work", "body_work", "friction_dissipation", "viscous_dissipation",
+                          "damping_dissipation", "strain_energy"}) {
+      columns.emplace_back(c);
+    }
+  }
+  output_ = std::make_unique<dem_server::DemOutput>(out_dir_, scenario_, columns);
   output_->write_snapshot(*model_);
   protocol::InterfaceAck ack;
   ack.particle_count = static_cast<std::uint32_t>(model_->balls().size());
@@ -198,8 +205,18 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
         wall_fy_ += out.fy[j];
       }
     }
-    output_->append_history({static_cast<double>(in.cycle), model_->time(), wall_fx_, wall_fy_, s.plate_reaction_y,
-                             s.kinetic_energy, s.max_overlap_ratio, static_cast<double>(s.contact_count)});
+    if (model_->settings().features.energy) {
+      const auto& e = model_->energy_budget();
+      const auto state = model_->energy_state();
+      output_->append_history({static_cast<double>(in.cycle), model_->time(), wall_fx_, wall_fy_,
+                               s.plate_reaction_y, state.kinetic, s.max_overlap_ratio,
+                               static_cast<double>(s.contact_count), e.wall_work, e.body_work, e.friction,
+                               e.viscous, e.local_damping, state.strain});
+    } else {
+      output_->append_history({static_cast<double>(in.cycle), model_->time(), wall_fx_, wall_fy_,
+                               s.plate_reaction_y, s.kinetic_energy, s.max_overlap_ratio,
+                               static_cast<double>(s.contact_count)});
+    }
   }
 }
 
