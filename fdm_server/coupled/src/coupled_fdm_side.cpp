@@ -239,9 +239,14 @@ void CoupledFdmSide::record(std::uint64_t cycle) {
                        held_cycles_ >= scene_.loading.hold_cycles);
   if (sample) {
     r.unbalanced_force_ratio = fdm::unbalanced_force_ratio(m);
-    if (loading_) max_ratio_loading_ = std::max(max_ratio_loading_, r.unbalanced_force_ratio);
+    r.mean_unbalanced_force_ratio = fdm::unbalanced_force_ratio(m, fdm::RatioKind::mean);
+    if (loading_) {
+      max_ratio_loading_ = std::max(max_ratio_loading_, r.unbalanced_force_ratio);
+      max_mean_ratio_loading_ = std::max(max_mean_ratio_loading_, r.mean_unbalanced_force_ratio);
+    }
   } else {
     r.unbalanced_force_ratio = last_row_.unbalanced_force_ratio;
+    r.mean_unbalanced_force_ratio = last_row_.mean_unbalanced_force_ratio;
   }
   r.dem_unbalanced_force_ratio = dem_summary_.unbalanced_force_ratio;
   r.max_overlap_ratio = dem_summary_.max_overlap_ratio;
@@ -319,6 +324,7 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
   s.cycles = cycles_;
   s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   s.max_unbalanced_force_ratio_loading = max_ratio_loading_;
+  s.max_mean_unbalanced_force_ratio_loading = max_mean_ratio_loading_;
   s.completion = completion;
   return s;
 }

@@ -15,7 +15,7 @@ namespace {
 
 const std::vector<std::string> kColumns = {
     "cycle", "time", "settlement", "stress_total", "stress_column", "stress_clay", "load_column", "load_clay",
-    "unbalanced_force_ratio", "dem_unbalanced_force_ratio", "max_overlap_ratio", "dem_kinetic_energy",
+    "unbalanced_force_ratio", "mean_unbalanced_force_ratio", "dem_unbalanced_force_ratio", "max_overlap_ratio", "dem_kinetic_energy",
     "interface_force_x", "interface_force_y", "segment_force_x", "segment_force_y"};
 
 std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
@@ -49,7 +49,7 @@ UnitCellResults::UnitCellResults(const std::string& out_dir, const UnitCellScene
 
 void UnitCellResults::append(const UnitCellHistoryRow& r) {
   history_->append({r.cycle, r.time, r.settlement, r.stress_total, r.stress_column, r.stress_clay, r.load_column,
-                    r.load_clay, r.unbalanced_force_ratio, r.dem_unbalanced_force_ratio, r.max_overlap_ratio,
+                    r.load_clay, r.unbalanced_force_ratio, r.mean_unbalanced_force_ratio, r.dem_unbalanced_force_ratio, r.max_overlap_ratio,
                     r.dem_kinetic_energy, r.interface_force_x, r.interface_force_y, r.segment_force_x,
                     r.segment_force_y});
 }
@@ -81,13 +81,15 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       "  \"cycles\": {},\n"
       "  \"wall_time_s\": {},\n"
       "  \"max_unbalanced_force_ratio_loading\": {},\n"
+      "  \"max_mean_unbalanced_force_ratio_loading\": {},\n"
       "  \"completion\": \"{}\",\n"
       "  \"code_version\": \"{}\"\n"
       "}}\n",
       json_number(s.final_settlement), json_number(s.stress_total), json_number(s.stress_column),
       json_number(s.stress_clay), json_number(s.stress_concentration_ratio), json_number(s.max_bulging),
       json_number(s.depth_of_max_bulging), json_number(s.bulging_depth), s.cycles, json_number(s.wall_time),
-      json_number(s.max_unbalanced_force_ratio_loading), s.completion, code_version());
+      json_number(s.max_unbalanced_force_ratio_loading), json_number(s.max_mean_unbalanced_force_ratio_loading),
+      s.completion, code_version());
   const auto path = std::filesystem::path(out_dir_) / "summary.json";
   const auto tmp = std::filesystem::path(out_dir_) / "summary.json.tmp";
   {

@@ -92,6 +92,7 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   std::size_t next_snapshot_ = 0;
   std::uint64_t snapshots_written_ = 0;
   double max_ratio_loading_ = 0.0;
+  double max_mean_ratio_loading_ = 0.0;
   UnitCellHistoryRow last_row_;
   std::chrono::steady_clock::time_point started_, last_progress_;
   std::uint64_t cycles_ = 0;

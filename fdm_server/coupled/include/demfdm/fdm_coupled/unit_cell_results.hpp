@@ -16,6 +16,7 @@ struct UnitCellHistoryRow {
   double stress_total = 0, stress_column = 0, stress_clay = 0;  // Pa, mean vertical stress under the footing
   double load_column = 0, load_clay = 0;                 // N (over the thickness)
   double unbalanced_force_ratio = 0;                     // FDM side (FLAC's maximum ratio)
+  double mean_unbalanced_force_ratio = 0;                // FDM side, mean unbalanced force over mean force
   double dem_unbalanced_force_ratio = 0, max_overlap_ratio = 0, dem_kinetic_energy = 0;
   double interface_force_x = 0, interface_force_y = 0;   // sum of the nodal forces the clay received (N)
   double segment_force_x = 0, segment_force_y = 0;       // sum of the segment loads the DEM sent (N)
@@ -30,6 +31,7 @@ struct UnitCellSummary {
   std::uint64_t cycles = 0;
   double wall_time = 0;                   // s
   double max_unbalanced_force_ratio_loading = 0;  // largest FDM ratio sampled while loading (quasi-static check)
+  double max_mean_unbalanced_force_ratio_loading = 0;  // the same for the mean ratio
   std::string completion;                 // "complete" or "interrupted"
 };
 
