@@ -1,12 +1,15 @@
 #include "demfdm/protocol/stream_transport.hpp"
 
 #include <fmt/format.h>
+#include <poll.h>
+#include <sys/time.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <array>
 #include <boost/asio/generic/stream_protocol.hpp>
 #include <boost/asio/io_context.hpp>
@@ -15,7 +18,6 @@
 #include <optional>
 #include <thread>
 
-#include "handler_memory.hpp"
 #include "demfdm/protocol/protocol_error.hpp"
 
 namespace demfdm::protocol {
@@ -50,13 +52,14 @@ struct StreamTransport::Impl {
 
   // Only one thread at a time drives this io_context, so Asio may skip its internal locking.
   asio::io_context io{BOOST_ASIO_CONCURRENCY_HINT_UNSAFE};
-  // Keeps io from stopping whenever it runs out of work: a stop and restart per operation would cost an
-  // extra reactor interrupt (a system call) on every frame.
+  // Keeps io from stopping whenever it runs out of work, so each connect attempt can drive it again
+  // without a restart.
   asio::executor_work_guard<asio::io_context::executor_type> work{io.get_executor()};
   asio::generic::stream_protocol::socket socket{io};
   TransportOptions options;
   std::string description;
-  HandlerMemory handler_memory;
+  // SO_RCVTIMEO as last set, in microseconds (-1: not set yet).
+  std::chrono::microseconds::rep receive_timeout_us = -1;
   // Bytes read past the end of the previous frame (its peer sent the next one right behind it), handed
   // to the next receive_frame before the socket is read again.
   std::vector<std::byte> leftover;
@@ -77,87 +80,93 @@ struct StreamTransport::Impl {
     while (!c.done) io.run_one();
   }
 
-  // Waits through the reactor until the socket is ready for `what`; false if the deadline came first.
-  bool wait_until(asio::socket_base::wait_type what, Clock::time_point deadline) {
-    Completion c;
-    socket.async_wait(what, bind_handler_memory(handler_memory, [&c](const error_code& ec) {
-                        c.done = true;
-                        c.error = ec;
-                      }));
-    drive(c, deadline, [this] {
-      error_code ignored;
-      socket.cancel(ignored);
-    });
-    return c.error != asio::error::operation_aborted;  // other errors show up in the next read or write
+  int fd() { return static_cast<int>(socket.native_handle()); }
+
+  // The frame path talks to the kernel directly. The socket is blocking with SO_RCVTIMEO, so a receive that
+  // waits for the peer is one recv system call, as in a plain blocking ping-pong: no speculative read that
+  // fails, no epoll round. SO_RCVTIMEO bounds each wait; the deadline itself is kept here (the kernel counts
+  // the timeout in scheduler ticks and may return up to one tick early, so a wait that ends before the
+  // deadline is resumed for the rest).
+  void set_receive_timeout(Clock::duration wait, error_code& ec) {
+    const auto us = std::max<std::chrono::microseconds::rep>(
+        std::chrono::ceil<std::chrono::microseconds>(wait).count(), 1);  // 0 would mean "wait for ever"
+    if (us == receive_timeout_us) return;
+    timeval tv{};
+    tv.tv_sec = static_cast<decltype(tv.tv_sec)>(us / 1000000);
+    tv.tv_usec = static_cast<decltype(tv.tv_usec)>(us % 1000000);
+    if (::setsockopt(fd(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv)) != 0) {
+      ec = error_code(errno, asio::error::get_system_category());
+      return;
+    }
+    receive_timeout_us = us;
   }
 
-  // Moves exactly `size` bytes. The socket is non-blocking: whatever the kernel can take or give at once
-  // is moved without the reactor (a cycle's frame is usually complete when its first byte is), and only
-  // when the socket runs dry does the call wait for readiness, until the deadline. Completes with
-  // operation_aborted at the deadline, with eof or another error when the connection fails; `bytes`
-  // counts what was moved.
-  template <typename Move>
-  Completion transfer(std::size_t size, asio::socket_base::wait_type what, Clock::time_point deadline, Move move) {
+  // Reads at least `at_least` and at most `capacity` bytes, until `deadline` (operation_aborted then). With
+  // `wait_at_once` the first call blocks for `first_wait` (the caller's whole timeout, which stays the same
+  // from frame to frame, so SO_RCVTIMEO is not set again); otherwise the first call only takes what has
+  // arrived (a payload usually comes with its header) and the timeout is set only if it must wait.
+  Completion read_at_least(std::byte* data, std::size_t at_least, std::size_t capacity, Clock::time_point deadline,
+                           bool wait_at_once, Clock::duration first_wait) {
     Completion c;
-    while (true) {
-      while (c.bytes < size) {
-        const std::size_t n = move(c.bytes, c.error);
-        if (c.error) break;
-        c.bytes += n;
+    bool waiting = wait_at_once;
+    if (waiting) set_receive_timeout(first_wait, c.error);
+    while (!c.error && c.bytes < at_least) {
+      const ssize_t n = ::recv(fd(), data + c.bytes, capacity - c.bytes, waiting ? 0 : MSG_DONTWAIT);
+      if (n > 0) {
+        c.bytes += static_cast<std::size_t>(n);
+        continue;
       }
-      if (c.bytes == size) {
-        c.error = {};
+      if (n == 0) {
+        c.error = asio::error::eof;
+        break;
+      }
+      const int err = errno;
+      if (err == EINTR) continue;
+      if (err != EAGAIN && err != EWOULDBLOCK) {
+        c.error = error_code(err, asio::error::get_system_category());
+        break;
+      }
+      const auto now = Clock::now();
+      if (now >= deadline) {
+        c.error = asio::error::operation_aborted;
+        break;
+      }
+      waiting = true;
+      set_receive_timeout(deadline - now, c.error);
+    }
+    return c;
+  }
+
+  // Writes all `size` bytes: whatever the kernel takes at once goes without waiting (a cycle's frame fits in
+  // the socket buffer), and only a full buffer is waited on with poll, until the deadline.
+  Completion write_all(const std::byte* data, std::size_t size, Clock::time_point deadline) {
+    Completion c;
+    while (c.bytes < size) {
+      // MSG_NOSIGNAL: a peer that has gone must give EPIPE, not kill the process with SIGPIPE.
+      const ssize_t n = ::send(fd(), data + c.bytes, size - c.bytes, MSG_DONTWAIT | MSG_NOSIGNAL);
+      if (n >= 0) {
+        c.bytes += static_cast<std::size_t>(n);
+        continue;
+      }
+      const int err = errno;
+      if (err == EINTR) continue;
+      if (err != EAGAIN && err != EWOULDBLOCK) {
+        c.error = error_code(err, asio::error::get_system_category());
         return c;
       }
-      if (c.error != asio::error::would_block && c.error != asio::error::try_again) return c;
-      if (!wait_until(what, deadline)) {
+      const auto now = Clock::now();
+      if (now >= deadline) {
         c.error = asio::error::operation_aborted;
         return c;
       }
-    }
-  }
-
-  // Reads at least `at_least` and at most `capacity` bytes through the reactor: async_read_some, whose
-  // own speculative read takes what has arrived and otherwise parks the operation in epoll without
-  // re-arming it (async_wait would cost an epoll_ctl per frame). Used for the start of a frame, when the
-  // peer has usually not answered yet.
-  Completion read_through_reactor(std::byte* data, std::size_t at_least, std::size_t capacity,
-                                  Clock::time_point deadline) {
-    Completion total;
-    while (total.bytes < at_least) {
-      Completion c;
-      socket.async_read_some(asio::buffer(data + total.bytes, capacity - total.bytes),
-                             bind_handler_memory(handler_memory, [&c](const error_code& ec, std::size_t n) {
-                               c.done = true;
-                               c.error = ec;
-                               c.bytes = n;
-                             }));
-      drive(c, deadline, [this] {
-        error_code ignored;
-        socket.cancel(ignored);
-      });
-      total.bytes += c.bytes;
-      if (c.error) {
-        total.error = c.error;
-        return total;
+      pollfd p{fd(), POLLOUT, 0};
+      const auto ms = std::chrono::ceil<std::chrono::milliseconds>(deadline - now).count();
+      if (::poll(&p, 1, static_cast<int>(std::min<decltype(ms)>(ms, 1 << 30))) < 0 && errno != EINTR) {
+        c.error = error_code(errno, asio::error::get_system_category());
+        return c;
       }
     }
-    return total;
-  }
-
-  // Reads exactly `size` bytes, trying the socket directly first. Used for the payload, which has
-  // usually arrived together with its header.
-  Completion read_exactly(std::byte* data, std::size_t size, Clock::time_point deadline) {
-    return transfer(size, asio::socket_base::wait_read, deadline, [this, data, size](std::size_t done, error_code& ec) {
-      return socket.read_some(asio::buffer(data + done, size - done), ec);
-    });
-  }
-
-  Completion write_all(const std::byte* data, std::size_t size, Clock::time_point deadline) {
-    return transfer(size, asio::socket_base::wait_write, deadline,
-                    [this, data, size](std::size_t done, error_code& ec) {
-                      return socket.write_some(asio::buffer(data + done, size - done), ec);
-                    });
+    return c;
   }
 
   [[noreturn]] void fail_receive(ErrorCode code, std::string message, std::uint64_t cycle = ProtocolError::kNoCycle) {
@@ -167,7 +176,10 @@ struct StreamTransport::Impl {
 };
 
 StreamTransport::StreamTransport(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {
-  impl_->socket.non_blocking(true);
+  // Blocking, so that a receive waiting for the peer is a single recv bounded by SO_RCVTIMEO; calls that
+  // must not wait pass MSG_DONTWAIT. (Clearing Asio's non-blocking mode also clears the one its own
+  // asynchronous connect left set.)
+  impl_->socket.non_blocking(false);
 }
 
 StreamTransport::~StreamTransport() { close(); }
@@ -222,7 +234,7 @@ void StreamTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::
   s.leftover.erase(s.leftover.begin(), s.leftover.begin() + static_cast<std::ptrdiff_t>(have));
 
   if (have < kHeaderBytes) {
-    const Completion c = s.read_through_reactor(frame.data() + have, kHeaderBytes - have, guess - have, deadline);
+    const Completion c = s.read_at_least(frame.data() + have, kHeaderBytes - have, guess - have, deadline, true, timeout);
     have += c.bytes;
     if (c.error) {
       if (c.error == asio::error::operation_aborted) {
@@ -269,7 +281,8 @@ void StreamTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::
   }
   if (have == total) return;
 
-  const Completion c = s.read_exactly(frame.data() + have, total - have, deadline);
+  const Completion c =
+      s.read_at_least(frame.data() + have, total - have, total - have, deadline, false, Clock::duration::zero());
   const std::size_t payload_got = have - kHeaderBytes + c.bytes;
   if (!c.error) return;
   if (c.error == asio::error::operation_aborted) {
