@@ -26,6 +26,6 @@ def plot_load_settlement(results, out_dir, untreated=None, measured=None, measur
     ax.set_xlim(left=0.0)
     ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
     ax.grid(True, linewidth=0.3, color="0.85")
-    ax.legend(loc="upper left")
+    ax.legend(loc="best")
     set_title(fig, "Load-settlement response", results.title, WIDTH)
     return save(fig, out_dir, "load_settlement.png")
