@@ -1,6 +1,7 @@
 """The command line of scripts/demfdm: run, resume and validate."""
 import argparse
 import json
+import math
 import os
 import shlex
 import shutil
@@ -17,6 +18,7 @@ from .supervisor import describe_exit
 DEFAULT_SCENARIO = os.path.join("scenarios", "stone_column_unit_cell.toml")
 DEFAULT_IO_TIMEOUT_S = 30.0
 RUN_RECORD = "run.json"
+UNTREATED_DIR = "untreated"
 
 DESCRIPTION = """\
 demfdm: runs a coupled DEM-FDM analysis of a stone column in soft clay. The DEM side (dem_server: the
@@ -40,6 +42,10 @@ what lands in DIR:
   pids.json       pids of the orchestrator and of both sides while they run
   run.json        the launch settings, reused by `demfdm resume DIR`, and how the last launch ended
                   ("last_result": exit codes; a negative side code is the signal that ended it)
+  untreated/      after a successful run: the untreated reference, the same cell's clay alone (no column,
+                  same clay and loading, same time step per cycle), `fdm_server run DIR/scenario.toml --out
+                  DIR/untreated --time-step DT`; skipped with --no-untreated or a swapped FDM side
+  plots/          after a successful run: the figures of scripts/plot_results DIR (skipped with --no-plots)
   plus whatever the servers write there (--out DIR): histories, snapshots, checkpoints, plots.
 
 exit codes (the worst of the two sides; a side ended by a signal counts as 1):
@@ -90,6 +96,8 @@ def _add_launch_options(p, defaults_from_run=False):
                    help=f"seconds a silent peer is tolerated by each side (default {DEFAULT_IO_TIMEOUT_S:g})"
                         + suffix)
     p.add_argument("--no-plots", action="store_true", help="do not run scripts/plot_results after the run")
+    p.add_argument("--no-untreated", action="store_true",
+                   help="do not run the untreated reference (the clay alone, DIR/untreated) after the run")
 
 
 def build_parser(repo_root):
@@ -183,15 +191,112 @@ def _plot(repo_root, out_dir, console):
         console.note(f"plotting failed with exit code {done.returncode} (the run's results are unaffected)")
 
 
-def _launch(repo_root, plan, no_plots, console):
+def _coupled_time_step(out_dir):
+    """(s per cycle of the coupled run, None) from results.h5: /history/time[-1] / /history/cycle[-1]; or
+    (None, why not)."""
+    path = os.path.join(out_dir, "results.h5")
+    if not os.path.isfile(path):
+        return None, f"{path} is missing"
+    try:
+        import h5py
+    except ImportError:
+        return None, f"h5py is not available to {sys.executable} to read {path}"
+    try:
+        with h5py.File(path, "r") as f:
+            time, cycle = float(f["history/time"][-1]), float(f["history/cycle"][-1])
+    except (OSError, KeyError, IndexError, TypeError, ValueError) as e:
+        return None, f"cannot read /history/time and /history/cycle of {path}: {e}"
+    step = time / cycle if cycle > 0 else math.nan
+    if not (math.isfinite(step) and step > 0.0):
+        return None, f"{path}: no time step from time {time:g} s at cycle {cycle:g}"
+    return step, None
+
+
+def _read_summary(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            summary = json.load(f)
+    except (OSError, ValueError):
+        return None
+    return summary if isinstance(summary, dict) else None
+
+
+def _number(summary, key):
+    value = summary.get(key) if summary else None
+    return float(value) if isinstance(value, (int, float)) and math.isfinite(value) else None
+
+
+def _untreated_summary_line(out_dir):
+    """One line comparing the untreated reference's final state with the treated run's."""
+    treated = _read_summary(os.path.join(out_dir, "summary.json"))
+    untreated = _read_summary(os.path.join(out_dir, UNTREATED_DIR, "summary.json"))
+    s_u, p_u = _number(untreated, "final_settlement_m"), _number(untreated, "stress_total_Pa")
+    if s_u is None or p_u is None:
+        return "untreated reference: no summary.json with final settlement and stress"
+    text = f"untreated reference (clay alone): {p_u / 1e3:.1f} kPa at {s_u * 1e3:.2f} mm settlement"
+    s_t, p_t = _number(treated, "final_settlement_m"), _number(treated, "stress_total_Pa")
+    if s_t is not None and p_t is not None:
+        text += f"; treated {p_t / 1e3:.1f} kPa at {s_t * 1e3:.2f} mm"
+        if p_u > 0.0 and abs(s_t - s_u) <= 1e-3 * max(abs(s_t), 1e-9):
+            text += f", improvement factor {p_t / p_u:.2f}"
+    n = _number(treated, "stress_concentration_ratio")
+    if n is not None:
+        text += f", stress concentration ratio n = {n:.2f}"
+    return text
+
+
+def _run_untreated(fdm_server, out_dir, console):
+    """The untreated reference of a finished coupled run: `fdm_server run DIR/scenario.toml --out DIR/untreated
+    --quiet --time-step DT`, DT the coupled run's time step, so that both cells are loaded at the same rate per
+    cycle. Its failure is reported and changes nothing else. Returns False when the user interrupted it."""
+    step, why_not = _coupled_time_step(out_dir)
+    if step is None:
+        console.note(f"untreated reference skipped: {why_not}")
+        return True
+    target = os.path.join(out_dir, UNTREATED_DIR)
+    log_path = os.path.join(target, "fdm.log")
+    command = [fdm_server, "run", os.path.join(out_dir, "scenario.toml"), "--out", target, "--quiet",
+               "--time-step", repr(step)]
+    console.note(f"untreated reference: {' '.join(shlex.quote(c) for c in command)}")
+    try:
+        os.makedirs(target, exist_ok=True)
+        with open(log_path, "w", encoding="utf-8") as log:
+            done = subprocess.run(command, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
+    except OSError as e:
+        console.note(f"untreated reference failed: {e.strerror} (the run's results are unaffected)")
+        return True
+    except KeyboardInterrupt:
+        console.note("untreated reference interrupted (the run's results are unaffected)")
+        return False
+    if done.returncode != 0:
+        console.note(f"untreated reference failed with exit code {done.returncode}, see {log_path} "
+                     "(the run's results are unaffected)")
+        return True
+    console.note(_untreated_summary_line(out_dir))
+    return True
+
+
+def _launch(repo_root, plan, no_plots, console, untreated_fdm=None):
+    """Runs the pair; after a successful run, the untreated reference (with `untreated_fdm`, the path of our own
+    fdm_server, or None to skip it) and the plots."""
     progress = ProgressDisplay(console)
     run = coupled_run.CoupledRun(plan, console, progress)
     code = run.run()
     console.note(_summary(run, code))
     _record_result(plan.out_dir, run, code)
-    if code == EXIT_OK and not run.interrupted and not no_plots:
+    if code != EXIT_OK or run.interrupted:
+        return code
+    if untreated_fdm is not None and not _run_untreated(untreated_fdm, plan.out_dir, console):
+        return code
+    if not no_plots:
         _plot(repo_root, plan.out_dir, console)
     return code
+
+
+def _untreated_server(args, fdm_command):
+    """Our own fdm_server for the untreated reference, or None (--no-untreated, or the FDM side swapped)."""
+    argv, own = fdm_command
+    return argv[0] if own and not args.no_untreated else None
 
 
 def _record_result(out_dir, run, code):
@@ -255,7 +360,7 @@ def command_run(args, repo_root, console):
     plan = coupled_run.RunPlan(out_dir=out_dir, scene=scene, token_file=token_file, io_timeout=io_timeout,
                                transport=transport, dem_command=commands["dem"][0],
                                fdm_command=commands["fdm"][0])
-    return _launch(repo_root, plan, args.no_plots, console)
+    return _launch(repo_root, plan, args.no_plots, console, _untreated_server(args, commands["fdm"]))
 
 
 def command_resume(args, repo_root, console):
@@ -298,7 +403,7 @@ def command_resume(args, repo_root, console):
     plan = coupled_run.RunPlan(out_dir=out_dir, scene=scene, token_file=token_file, io_timeout=io_timeout,
                                transport=transport, dem_command=commands["dem"][0],
                                fdm_command=commands["fdm"][0], resume=True)
-    return _launch(repo_root, plan, args.no_plots, console)
+    return _launch(repo_root, plan, args.no_plots, console, _untreated_server(args, commands["fdm"]))
 
 
 def command_validate(args, repo_root, console):
