@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "demfdm/protocol/crc32c.hpp"
 #include "demfdm/protocol/protocol_error.hpp"
@@ -188,16 +189,8 @@ void encode_frame(const CycleVelocities& m, const FrameMeta& meta, std::vector<s
   w.put<std::uint32_t>(static_cast<std::uint32_t>(n));
   w.put<std::uint8_t>(m.has_positions ? 1 : 0);
   w.put_zeros(3);
-  for (std::size_t i = 0; i < n; ++i) {
-    w.put<double>(m.vx[i]);
-    w.put<double>(m.vy[i]);
-  }
-  if (m.has_positions) {
-    for (std::size_t i = 0; i < n; ++i) {
-      w.put<double>(m.x[i]);
-      w.put<double>(m.y[i]);
-    }
-  }
+  detail::interleave(m.vx.data(), m.vy.data(), n, w.take(n * 16));
+  if (m.has_positions) detail::interleave(m.x.data(), m.y.data(), n, w.take(n * 16));
   finish_frame(CycleVelocities::kType, m.cycle, meta, out);
 }
 
@@ -211,14 +204,11 @@ void encode_frame(const CycleForces& m, const FrameMeta& meta, std::vector<std::
   w.put<std::uint32_t>(static_cast<std::uint32_t>(s));
   w.put<std::uint8_t>(m.has_stiffness ? 1 : 0);
   w.put_zeros(3);
-  for (std::size_t i = 0; i < s; ++i) {
-    w.put<double>(m.fx[i]);
-    w.put<double>(m.fy[i]);
-    w.put<double>(m.moment[i]);
-  }
+  detail::interleave(m.fx.data(), m.fy.data(), m.moment.data(), s, w.take(s * 24));
   if (m.has_stiffness) {
     w.put<std::uint32_t>(static_cast<std::uint32_t>(k));
-    for (std::size_t i = 0; i < k; ++i) w.put<double>(m.node_stiffness[i]);
+    std::byte* dst = w.take(k * 8);
+    for (std::size_t i = 0; i < k; ++i) store_le<double>(dst + 8 * i, m.node_stiffness[i]);
   }
   w.put<double>(m.summary.plate_reaction_x);
   w.put<double>(m.summary.plate_reaction_y);
@@ -448,25 +438,27 @@ void decode_payload(const FrameView& f, CycleVelocities& out, Version own) {
   r.expect_zero(3, "CYCLE_VELOCITIES");
   out.has_positions = (flags & 1u) != 0;
   r.need(std::size_t{n} * (out.has_positions ? 32 : 16), "node arrays");
+  const std::byte* velocities = r.take(std::size_t{n} * 16, "velocities");
   out.vx.resize(n);
   out.vy.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    out.vx[i] = r.get_unchecked<double>();
-    out.vy[i] = r.get_unchecked<double>();
-  }
-  // One pass over the arrays for finiteness, kept out of the copy loop so that loop stays branch-free.
-  for (std::uint32_t i = 0; i < n; ++i) {
-    r.check_finite(out.vx[i], "vx", i);
-    r.check_finite(out.vy[i], "vy", i);
+  detail::deinterleave(velocities, n, out.vx.data(), out.vy.data());
+  // Finiteness in one branch-free pass; only a frame that fails it is searched for the value to name.
+  if (!detail::all_finite(velocities, std::size_t{n} * 2)) {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      r.check_finite(out.vx[i], "vx", i);
+      r.check_finite(out.vy[i], "vy", i);
+    }
   }
   if (out.has_positions) {
+    const std::byte* positions = r.take(std::size_t{n} * 16, "positions");
     out.x.resize(n);
     out.y.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      out.x[i] = r.get_unchecked<double>();
-      out.y[i] = r.get_unchecked<double>();
-      r.check_finite(out.x[i], "x", i);
-      r.check_finite(out.y[i], "y", i);
+    detail::deinterleave(positions, n, out.x.data(), out.y.data());
+    if (!detail::all_finite(positions, std::size_t{n} * 2)) {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        r.check_finite(out.x[i], "x", i);
+        r.check_finite(out.y[i], "y", i);
+      }
     }
   } else {
     out.x.clear();
@@ -491,29 +483,37 @@ void decode_payload(const FrameView& f, CycleForces& out, Version own) {
   }
   r.expect_zero(3, "CYCLE_FORCES");
   out.has_stiffness = (flags & 1u) != 0;
-  r.need(std::size_t{s} * 24, "segment loads");
+  const std::byte* loads = r.take(std::size_t{s} * 24, "segment loads");
   out.fx.resize(s);
   out.fy.resize(s);
   out.moment.resize(s);
-  for (std::uint32_t i = 0; i < s; ++i) {
-    out.fx[i] = r.get_unchecked<double>();
-    out.fy[i] = r.get_unchecked<double>();
-    out.moment[i] = r.get_unchecked<double>();
-  }
-  for (std::uint32_t i = 0; i < s; ++i) {
-    r.check_finite(out.fx[i], "fx", i);
-    r.check_finite(out.fy[i], "fy", i);
-    r.check_finite(out.moment[i], "moment", i);
+  detail::deinterleave(loads, s, out.fx.data(), out.fy.data(), out.moment.data());
+  if (!detail::all_finite(loads, std::size_t{s} * 3)) {
+    for (std::uint32_t i = 0; i < s; ++i) {
+      r.check_finite(out.fx[i], "fx", i);
+      r.check_finite(out.fy[i], "fy", i);
+      r.check_finite(out.moment[i], "moment", i);
+    }
   }
   if (out.has_stiffness) {
     const std::uint32_t k = r.get_count("stiffness_count", kMaxNodes, 8);
+    const std::byte* stiffness = r.take(std::size_t{k} * 8, "stiffness");
     out.node_stiffness.resize(k);
+    // Accepted are finite values >= 0 (so -0.0 too): exactly those pass both comparisons below, as NaN fails
+    // every comparison and the infinities fail one each. Branch-free; a failure is searched for its index.
+    bool all_valid = true;
     for (std::uint32_t i = 0; i < k; ++i) {
-      out.node_stiffness[i] = r.get_unchecked<double>();
-      r.check_finite(out.node_stiffness[i], "stiffness", i);
-      if (out.node_stiffness[i] < 0.0) {
-        throw ProtocolError(ErrorCode::kMalformed,
-                            fmt::format("stiffness[{}] = {} is negative", i, out.node_stiffness[i]), out.cycle);
+      const double v = load_le<double>(stiffness + 8 * std::size_t{i});
+      out.node_stiffness[i] = v;
+      all_valid &= (v >= 0.0) & (v <= std::numeric_limits<double>::max());
+    }
+    if (!all_valid) {
+      for (std::uint32_t i = 0; i < k; ++i) {
+        r.check_finite(out.node_stiffness[i], "stiffness", i);
+        if (out.node_stiffness[i] < 0.0) {
+          throw ProtocolError(ErrorCode::kMalformed,
+                              fmt::format("stiffness[{}] = {} is negative", i, out.node_stiffness[i]), out.cycle);
+        }
       }
     }
   } else {

@@ -32,6 +32,12 @@ class PayloadWriter {
   void put_zeros(std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) *p_++ = std::byte{0};
   }
+  // The next `n` bytes, for a bulk store (array loops); the cursor moves past them.
+  std::byte* take(std::size_t n) {
+    std::byte* begin = p_;
+    p_ += n;
+    return begin;
+  }
   std::byte* position() const { return p_; }
 
  private:
@@ -64,6 +70,13 @@ class PayloadReader {
     T v = load_le<T>(data_.data() + pos_);
     pos_ += sizeof(T);
     return v;
+  }
+  // The next `n` bytes, checked to be there, for a bulk read (array loops); the cursor moves past them.
+  const std::byte* take(std::size_t n, std::string_view what) {
+    need(n, what);
+    const std::byte* begin = data_.data() + pos_;
+    pos_ += n;
+    return begin;
   }
   double get_finite(std::string_view what) {
     const double v = get<double>(what);
@@ -116,5 +129,50 @@ class PayloadReader {
   std::size_t pos_ = 0;
   std::uint64_t cycle_;
 };
+
+// Bulk moves between the wire's interleaved records of doubles and the messages' separate arrays. Plain
+// indexed loops over load_le/store_le (memcpy on a little-endian host) with no branch inside, so the compiler
+// vectorises them; every check is a separate branch-free pass before the copy.
+
+// Wire records (a, b) -> arrays a, b.
+inline void deinterleave(const std::byte* src, std::size_t n, double* a, double* b) {
+  for (std::size_t i = 0; i < n; ++i) {
+    a[i] = load_le<double>(src + 16 * i);
+    b[i] = load_le<double>(src + 16 * i + 8);
+  }
+}
+// Wire records (a, b, c) -> arrays a, b, c.
+inline void deinterleave(const std::byte* src, std::size_t n, double* a, double* b, double* c) {
+  for (std::size_t i = 0; i < n; ++i) {
+    a[i] = load_le<double>(src + 24 * i);
+    b[i] = load_le<double>(src + 24 * i + 8);
+    c[i] = load_le<double>(src + 24 * i + 16);
+  }
+}
+inline void interleave(const double* a, const double* b, std::size_t n, std::byte* dst) {
+  for (std::size_t i = 0; i < n; ++i) {
+    store_le<double>(dst + 16 * i, a[i]);
+    store_le<double>(dst + 16 * i + 8, b[i]);
+  }
+}
+inline void interleave(const double* a, const double* b, const double* c, std::size_t n, std::byte* dst) {
+  for (std::size_t i = 0; i < n; ++i) {
+    store_le<double>(dst + 24 * i, a[i]);
+    store_le<double>(dst + 24 * i + 8, b[i]);
+    store_le<double>(dst + 24 * i + 16, c[i]);
+  }
+}
+
+// True when none of the `count` consecutive wire doubles at `src` is an infinity or a NaN: IEEE 754 binary64
+// has all exponent bits set exactly for those. One OR-reduction over the raw words, so the common case
+// costs no branch per value; a caller that gets false looks for the first offender to name it.
+inline bool all_finite(const std::byte* src, std::size_t count) {
+  constexpr std::uint64_t kExponent = 0x7FF0000000000000u;
+  std::uint64_t non_finite = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    non_finite |= static_cast<std::uint64_t>((~load_le<std::uint64_t>(src + 8 * i) & kExponent) == 0);
+  }
+  return non_finite == 0;
+}
 
 }  // namespace demfdm::protocol::detail
