@@ -11,6 +11,8 @@ from . import figure_style
 from .errors import BadInput, SkippedPlot
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+FIXED_FIGURES = ("load_settlement.png", "stress_concentration.png", "bulging_profile.png")
+PER_SNAPSHOT_PREFIXES = ("force_chains_", "shear_stress_")
 
 DESCRIPTION = """\
 Paper-quality figures of a coupled DEM-FDM stone-column run (the output directory DIR of `demfdm run`), written
@@ -67,23 +69,33 @@ class Plotter:
             self.written.append(path)
 
 
+def remove_earlier_figures(out_dir):
+    """Our figures of an earlier plotting of DIR go first, so that DIR/plots/ shows this run only (a rerun
+    with other snapshot settlements would leave figures of settlements it no longer has)."""
+    for name in os.listdir(out_dir):
+        if name in FIXED_FIGURES or (name.endswith("mm.png") and name.startswith(PER_SNAPSHOT_PREFIXES)):
+            try:
+                os.unlink(os.path.join(out_dir, name))
+            except OSError:
+                pass
+
+
 def _dem_figures(run_dir, matched, title, out_dir):
-    from .force_chains import largest_force, plot_force_chains, read_force_network
+    from .force_chains import plot_force_chains, read_force_network
     from .snapshot_matching import settlement_label
     dem_path = os.path.join(run_dir, "dem.h5")
     chosen = [m for m in matched if m.dem_group is not None and m.settlement > 0.0]
     if not os.path.isfile(dem_path) or not chosen:
         raise SkippedPlot("force_chains_*mm.png: no DEM snapshots after loading began in DIR/dem.h5 "
                           "(was the DEM side a mock?)")
-    networks = [read_force_network(dem_path, m.dem_group) for m in chosen]
-    scale = largest_force(networks)
     written, names = [], set()
-    for m, network in zip(chosen, networks):
+    for m in chosen:
         name = f"force_chains_{settlement_label(m.settlement)}mm.png"
         if name in names:
             continue
         names.add(name)
-        written.append(plot_force_chains(network, m.settlement, title, scale, out_dir, name))
+        network = read_force_network(dem_path, m.dem_group)
+        written.append(plot_force_chains(network, m.settlement, title, out_dir, name))
     return written
 
 
@@ -132,6 +144,7 @@ def make_figures(args):
     except OSError as e:
         raise BadInput(f"{out_dir}: cannot create the directory: {e.strerror}") from None
 
+    remove_earlier_figures(out_dir)
     figure_style.apply_style()
     plotter = Plotter(out_dir)
     if untreated is None:

@@ -63,14 +63,12 @@ def read_force_network(dem_path, group):
             "walls": walls}
 
 
-def largest_force(networks):
-    peaks = [float(np.max(n["force"])) for n in networks if len(n["force"])]
-    return max(peaks) if peaks else 0.0
-
-
-def plot_force_chains(network, settlement, title, force_scale, out_dir, name):
+def plot_force_chains(network, settlement, title, out_dir, name):
+    """Width and colour scale with the snapshot's own largest normal force (the colour bar says how large):
+    on a common scale the early snapshots, with forces a tenth of the final ones, would show no chains."""
     if len(network["position"]) == 0:
         raise SkippedPlot(f"{name}: the DEM snapshot holds no balls")
+    force_scale = float(np.max(network["force"])) if len(network["force"]) else 0.0
     if not force_scale > 0.0:
         raise SkippedPlot(f"{name}: no compressive contact in the DEM snapshot")
     pos, r = network["position"], network["radius"]
@@ -87,7 +85,7 @@ def plot_force_chains(network, settlement, title, force_scale, out_dir, name):
     panels = int(min(MAX_PANELS, max(1, math.ceil(depth / (PANEL_SLENDERNESS * (x_range[1] - x_range[0]))))))
     panel_depth = depth / panels
     panel_width_in = PANEL_HEIGHT_IN * (x_range[1] - x_range[0]) / panel_depth
-    fig_width = max(4.2, panels * panel_width_in * 1.55 + 1.6)
+    fig_width = max(4.2, panels * panel_width_in * 1.3 + 1.5)
     fig, axes = plt.subplots(1, panels, figsize=(fig_width, PANEL_HEIGHT_IN + 1.3), squeeze=False,
                              constrained_layout=True)
     axes = axes[0]
@@ -119,5 +117,6 @@ def plot_force_chains(network, settlement, title, force_scale, out_dir, name):
     mappable = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(mappable, ax=list(axes), shrink=0.6, pad=0.02, label="contact normal force (N)")
     set_title(fig, f"Contact force chains in the column at {settlement * 1e3:.1f} mm settlement "
-                   f"({len(r)} balls, {len(force)} contacts)", title, fig_width)
+                   f"({len(r)} balls, {len(force)} loaded contacts, largest normal force {force_scale:.0f} N)",
+              title, fig_width)
     return save(fig, out_dir, name)
