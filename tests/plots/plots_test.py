@@ -9,6 +9,8 @@ PlotsOfCoupledRun  the small coupled cell run by `scripts/demfdm run` with its d
                    naming the file and line, a good one is overlaid; a bad DIR exits 2.
 MockDemSide        a run whose DEM side was mock_dem (no DEM snapshots): the figures that need no DEM snapshot
                    are made, the force chains are skipped with a note, exit 0.
+UntreatedSkipped   no untreated reference with --no-untreated, nor when the FDM side is swapped (--fdm-cmd, even
+                   naming fdm_server itself); the plots are still made.
 MeasuredCsv        the CSV reader alone: header in any column order, comments, each kind of bad line.
 
 Arguments: --source-dir (repository) --bin-dir (build/bin) --work-dir (scratch), then unittest's.
@@ -206,6 +208,24 @@ class MockDemSide(unittest.TestCase, PngChecks):
         self.assertTrue(glob.glob(os.path.join(self.plots, "shear_stress_*mm.png")))
         self.assertFalse(glob.glob(os.path.join(self.plots, "force_chains_*")))
         self.assertIn("skipped force_chains", self.done.stderr)
+
+
+class UntreatedSkipped(unittest.TestCase):
+    def test_no_untreated_flag(self):
+        done, out = run_demfdm("no_untreated", "--dem-cmd", os.path.join(ARGS.bin_dir, "mock_dem"), "--no-untreated")
+        self.assertEqual(done.returncode, 0, done.stderr[-3000:])
+        self.assertFalse(os.path.exists(os.path.join(out, "untreated")))
+        self.assertNotIn("untreated reference", done.stderr)
+        self.assertIn("no untreated run", done.stderr)  # plot_results says what load_settlement.png lacks
+        self.assertTrue(os.path.isfile(os.path.join(out, "plots", "load_settlement.png")))
+
+    def test_swapped_fdm_side(self):
+        done, out = run_demfdm("swapped_fdm", "--dem-cmd", os.path.join(ARGS.bin_dir, "mock_dem"),
+                               "--fdm-cmd", os.path.join(ARGS.bin_dir, "fdm_server"), "--no-plots")
+        self.assertEqual(done.returncode, 0, done.stderr[-3000:])
+        self.assertTrue(os.path.isfile(os.path.join(out, "results.h5")))
+        self.assertFalse(os.path.exists(os.path.join(out, "untreated")))
+        self.assertFalse(os.path.exists(os.path.join(out, "plots")))
 
 
 class MeasuredCsv(unittest.TestCase):
