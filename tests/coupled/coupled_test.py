@@ -185,6 +185,38 @@ class KilledServer(unittest.TestCase):
             self.assertIn("history", f)
 
 
+class CheckpointResume(unittest.TestCase):
+    def test_resume_continues_bitwise(self):
+        # A run with checkpoints; then the same directory rewound to an earlier checkpoint pair and resumed:
+        # the resumed histories equal the uninterrupted ones bit for bit.
+        with open(SCENE) as f:
+            text = f.read()
+        text = text.replace("[coupling]\nhistory_interval = 1", "[coupling]\nhistory_interval = 1\ncheckpoint_interval = 1500")
+        self.assertIn("checkpoint_interval", text)
+        scene = os.path.join(WORK, "checkpointed_cell.toml")
+        with open(scene, "w") as f:
+            f.write(text)
+        p, a = run_cell("ckpt_a", scene=scene)
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        names = sorted(n for n in os.listdir(a) if n.startswith("fdm_checkpoint_"))
+        self.assertEqual(len(names), 2, names)  # the last two pairs are kept
+        b = os.path.join(WORK, "ckpt_b")
+        shutil.rmtree(b, ignore_errors=True)
+        shutil.copytree(a, b)
+        earlier = names[0]
+        cycle = int(earlier.split("-")[1].split(".")[0])
+        with open(os.path.join(b, "checkpoint.toml"), "w") as f:
+            f.write(f'cycle = {cycle}\nfdm = "{earlier}"\ndem = "dem_checkpoint_cycle-{cycle:010d}.bin"\n')
+        r = subprocess.run(DEMFDM + ["resume", b], stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=240)
+        self.assertEqual(r.returncode, 0, r.stderr[-3000:])
+        for name in ("results.h5", "dem.h5"):
+            ha, hb = history(os.path.join(a, name)), history(os.path.join(b, name))
+            self.assertEqual(sorted(ha), sorted(hb))
+            for k in ha:
+                np.testing.assert_array_equal(ha[k], hb[k], err_msg=f"{name}: /history/{k}")
+        self.assertTrue(os.path.exists(os.path.join(b, "results.before_resume.h5")))
+
+
 class BadScenario(unittest.TestCase):
     def check(self, name, old, new, key):
         with open(SCENE) as f:

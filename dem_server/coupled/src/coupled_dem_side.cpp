@@ -6,6 +6,9 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+
+#include <toml++/toml.h>
 
 #include "demfdm/common/exit_codes.hpp"
 #include "demfdm/common/instability_error.hpp"
@@ -71,8 +74,9 @@ max_settle_cycles = 1500
 )";
 }
 
-CoupledDemSide::CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir)
-    : scene_(scene), scenario_(scenario), out_dir_(std::move(out_dir)) {}
+CoupledDemSide::CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir,
+                               bool resume)
+    : scene_(scene), scenario_(scenario), out_dir_(std::move(out_dir)), resume_(resume) {}
 
 CoupledDemSide::~CoupledDemSide() = default;
 
@@ -82,6 +86,9 @@ std::uint64_t CoupledDemSide::supported_capabilities() const {
 
 protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::InterfaceDefinition& d, std::uint64_t accepted) {
   stiffness_ = (accepted & protocol::capability::kNodeStiffness) != 0;
+  if (resume_) {
+    resume_from_checkpoint(d);
+  } else {
   auto settings = scene_.common.settings;
   if (std::abs(settings.thickness - d.thickness) > 1e-12 * d.thickness) {
     // The interface's thickness is the contract: forces are over it.
@@ -135,6 +142,7 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
   interface_->reset_node_positions(d.node_x, d.node_y);
   model_->settle(spec.settle_ratio, spec.max_settle_cycles);
   }
+  }
   // Floor of the stiffness reported per node: the stiffness the node would carry with its walls fully
   // covered by grains (kn_wall per grain diameter of tributary length). Without it a node whose first
   // contact forms is still light in the FDM's mass scaling when that contact's force arrives (one cycle late),
@@ -152,6 +160,20 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
       stiffness_floor_[b] += share;
     }
   }
+  make_output();
+  protocol::InterfaceAck ack;
+  ack.particle_count = static_cast<std::uint32_t>(model_->balls().size());
+  // The FDM side keeps this step for the whole run while contacts (and so the stiffness around each ball)
+  // grow under loading: report half the present critical step as the margin for that.
+  ack.critical_time_step = 0.5 * interface_->critical_timestep();
+  return ack;
+}
+
+void CoupledDemSide::make_output() {
+  const auto dir = std::filesystem::path(out_dir_);
+  if (resume_ && std::filesystem::exists(dir / "dem.h5")) {
+    std::filesystem::rename(dir / "dem.h5", dir / "dem.before_resume.h5");
+  }
   std::vector<std::string> columns{"cycle", "time", "wall_force_x", "wall_force_y", "plate_reaction_y",
                                    "kinetic_energy", "max_overlap_ratio", "contacts"};
   if (model_->settings().features.energy) {
@@ -163,13 +185,43 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
     }
   }
   output_ = std::make_unique<dem_server::DemOutput>(out_dir_, scenario_, columns);
+  if (resume_ && std::filesystem::exists(dir / "dem.before_resume.h5")) {
+    // The history up to the checkpoint comes along; the interrupted run's file stays beside it.
+    const H5File old = H5File::open_read_only((dir / "dem.before_resume.h5").string());
+    std::vector<std::vector<double>> data;
+    for (const auto& c : columns) {
+      const std::string ds = "/history/" + c;
+      data.push_back(old.exists(ds) ? old.read_real_dataset(ds) : std::vector<double>());
+    }
+    std::vector<double> row(columns.size());
+    for (std::size_t r = 0; r < data[0].size() && data[0][r] <= static_cast<double>(cycle_offset_); ++r) {
+      for (std::size_t c = 0; c < columns.size(); ++c) row[c] = r < data[c].size() ? data[c][r] : 0.0;
+      output_->append_history(std::span<const double>(row));
+    }
+  }
   output_->write_snapshot(*model_);
-  protocol::InterfaceAck ack;
-  ack.particle_count = static_cast<std::uint32_t>(model_->balls().size());
-  // The FDM side keeps this step for the whole run while contacts (and so the stiffness around each ball)
-  // grow under loading: report half the present critical step as the margin for that.
-  ack.critical_time_step = 0.5 * interface_->critical_timestep();
-  return ack;
+}
+
+void CoupledDemSide::resume_from_checkpoint(const protocol::InterfaceDefinition& d) {
+  const auto index_path = (std::filesystem::path(out_dir_) / "checkpoint.toml").string();
+  toml::table index;
+  try {
+    index = toml::parse_file(index_path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("cannot resume: no readable checkpoint index '{}' ({})", index_path, e.what()));
+  }
+  const auto name = index["dem"].value<std::string>();
+  const auto cycle = index["cycle"].value<std::int64_t>();
+  if (!name || !cycle) throw std::runtime_error(fmt::format("cannot resume: '{}' names no dem checkpoint", index_path));
+  std::ifstream in(std::filesystem::path(out_dir_) / *name, std::ios::binary);
+  std::uint64_t group = 0;
+  in.read(reinterpret_cast<char*>(&group), sizeof(group));
+  if (!in) throw std::runtime_error(fmt::format("cannot resume: cannot read '{}'", *name));
+  model_ = std::make_unique<dem::Model>(dem::Model::load(in));
+  std::vector<dem::InterfaceBoundary> kinds;
+  for (auto k : d.segment_boundary) kinds.push_back(static_cast<dem::InterfaceBoundary>(k));
+  interface_ = std::make_unique<dem::CouplingInterface>(*model_, static_cast<std::size_t>(group), kinds);
+  cycle_offset_ = static_cast<std::uint64_t>(*cycle);
 }
 
 void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::CycleForces& out) {
@@ -186,7 +238,8 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
   } else {
     out.node_stiffness.clear();
   }
-  const bool sample = in.cycle % scene_.history_interval == 0 || in.cycle == 1;
+  const std::uint64_t cycle = cycle_offset_ + in.cycle;  // counted from the start of the run
+  const bool sample = cycle % scene_.history_interval == 0 || cycle == 1;
   const auto s = interface_->summary(sample);
   out.summary.plate_reaction_x = s.plate_reaction_x;
   out.summary.plate_reaction_y = s.plate_reaction_y;
@@ -208,12 +261,12 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
     if (model_->settings().features.energy) {
       const auto& e = model_->energy_budget();
       const auto state = model_->energy_state();
-      output_->append_history({static_cast<double>(in.cycle), model_->time(), wall_fx_, wall_fy_,
+      output_->append_history({static_cast<double>(cycle), model_->time(), wall_fx_, wall_fy_,
                                s.plate_reaction_y, state.kinetic, s.max_overlap_ratio,
                                static_cast<double>(s.contact_count), e.wall_work, e.body_work, e.friction,
                                e.viscous, e.local_damping, state.strain});
     } else {
-      output_->append_history({static_cast<double>(in.cycle), model_->time(), wall_fx_, wall_fy_,
+      output_->append_history({static_cast<double>(cycle), model_->time(), wall_fx_, wall_fy_,
                                s.plate_reaction_y, s.kinetic_energy, s.max_overlap_ratio,
                                static_cast<double>(s.contact_count)});
     }
@@ -247,9 +300,20 @@ void CoupledDemSide::build_by_radius_expansion(double x0, double x1, double y0, 
 }
 
 protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::CheckpointRequest& r) {
+  // dem_checkpoint_<tag>.bin: the interface's wall group, then the model (Model::save: continues bitwise).
   try {
-    output_->write_checkpoint(*model_);
-    return {r.cycle, true, (std::filesystem::path(out_dir_) / "checkpoint.bin").string()};
+    const auto dir = std::filesystem::path(out_dir_);
+    const std::string name = "dem_checkpoint_" + r.tag + ".bin";
+    {
+      std::ofstream out(dir / (name + ".tmp"), std::ios::binary);
+      const std::uint64_t group = interface_->wall_group();
+      out.write(reinterpret_cast<const char*>(&group), sizeof(group));
+      model_->save(out);
+      if (!out) throw std::runtime_error("cannot write " + (dir / name).string());
+    }
+    std::filesystem::rename(dir / (name + ".tmp"), dir / name);
+    output_->flush();
+    return {r.cycle, true, name};
   } catch (const std::exception& e) {
     return {r.cycle, false, e.what()};
   }
@@ -287,7 +351,7 @@ int serve_coupled(const protocol::ServerOptions& options) {
     return kExitUsageError;
   }
   policy.software = fmt::format("dem_server ({})", code_version());
-  CoupledDemSide side(*scene, *root, options.out_dir);
+  CoupledDemSide side(*scene, *root, options.out_dir, options.resume);
   const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
     protocol::serve_dem_session(channel, side, policy);
   });

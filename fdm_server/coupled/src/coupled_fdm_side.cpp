@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
+
 #include <algorithm>
+#include <fstream>
 #include <filesystem>
 #include <cmath>
 #include <limits>
@@ -11,9 +14,11 @@
 #include "demfdm/common/run_metadata.hpp"
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/checkpoint.hpp"
 #include "demfdm/fdm/coupling.hpp"
 #include "demfdm/fdm/measurement.hpp"
 #include "demfdm/fdm/segment_load.hpp"
+#include "demfdm/protocol/server_command_line.hpp"
 #include "demfdm/fdm/solver.hpp"
 
 namespace demfdm::fdm_coupled {
@@ -22,6 +27,15 @@ using protocol::BoundaryKind;
 
 CoupledFdmSide::CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* scenario, Options options)
     : scene_(scene), options_(std::move(options)), cell_(build_clay_unit_cell(scene)) {
+  if (options_.resume) {
+    // Keep the interrupted run's files: their history up to the checkpoint is copied into the new ones.
+    const auto dir = std::filesystem::path(options_.out_dir);
+    for (const char* f : {"results", "fdm"}) {
+      if (std::filesystem::exists(dir / (std::string(f) + ".h5"))) {
+        std::filesystem::rename(dir / (std::string(f) + ".h5"), dir / (std::string(f) + ".before_resume.h5"));
+      }
+    }
+  }
   results_ = std::make_unique<UnitCellResults>(options_.out_dir, scene_, scenario);
   grid_file_ = std::make_unique<H5File>(H5File::create((std::filesystem::path(options_.out_dir) / "fdm.h5").string()));
   if (scenario) stamp_run_metadata(*grid_file_, *scenario, "fdm");
@@ -29,6 +43,7 @@ CoupledFdmSide::CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* 
       *grid_file_, (std::filesystem::path(options_.out_dir) / "fdm.xdmf").string(), "fdm.h5", cell_.model);
   grid_output_->snapshot(cell_.model);
   build_interface();
+  if (options_.resume) resume_from_checkpoint();
   started_ = last_progress_ = std::chrono::steady_clock::now();
 }
 
@@ -36,6 +51,7 @@ CoupledFdmSide::~CoupledFdmSide() = default;
 
 std::uint64_t CoupledFdmSide::offered_capabilities() const {
   std::uint64_t c = protocol::capability::kSnapshot;
+  if (scene_.coupling.checkpoint_interval > 0) c |= protocol::capability::kCheckpoint;
   if (scene_.coupling.use_node_stiffness) c |= protocol::capability::kNodeStiffness;
   return c;
 }
@@ -104,6 +120,14 @@ protocol::InterfaceDefinition CoupledFdmSide::interface_definition() {
 void CoupledFdmSide::on_interface_ack(const protocol::InterfaceAck& ack, std::uint64_t accepted) {
   accepted_ = accepted;
   const double limit = ack.critical_time_step;
+  if (cycle_offset_ > 0) {
+    // A resumed run keeps its step (the DEM side reports half its critical step, so up to twice that is safe).
+    if (dt_ > 2.0 * limit) {
+      throw std::runtime_error(fmt::format("cannot resume: the run's time step {} s exceeds the dem side's critical "
+                                           "step {} s", dt_, 2.0 * limit));
+    }
+    return;
+  }
   if (scene_.coupling.time_step > 0.0) {
     if (scene_.coupling.time_step > limit) {
       throw std::runtime_error(fmt::format(
@@ -118,7 +142,9 @@ void CoupledFdmSide::on_interface_ack(const protocol::InterfaceAck& ack, std::ui
 
 bool CoupledFdmSide::interrupted() const { return stop_requested(); }
 
-bool CoupledFdmSide::prepare_cycle(std::uint64_t cycle, protocol::CycleVelocities& out) {
+bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleVelocities& out) {
+  // Cycles count from the start of the run; a resumed session's cycle 1 is the checkpoint's cycle + 1.
+  const std::uint64_t cycle = cycle_offset_ + session_cycle;
   const bool reached = settlement_ >= scene_.loading.target_settlement - 1e-15;
   if (reached && held_cycles_++ >= scene_.loading.hold_cycles) return false;
   auto& m = cell_.model;
@@ -126,7 +152,7 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t cycle, protocol::CycleVelocitie
   double v = load_now ? scene_.loading.footing_velocity : 0.0;
   // The last loading cycle lands exactly on the target settlement.
   if (v * dt_ > scene_.loading.target_settlement - settlement_) v = (scene_.loading.target_settlement - settlement_) / dt_;
-  if (v != footing_velocity_ || cycle == 1) {
+  if (v != footing_velocity_ || session_cycle == 1) {
     fdm::set_footing_velocity(m, cell_.mesh.top_nodes, -v);
     footing_velocity_ = v;
   }
@@ -134,7 +160,8 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t cycle, protocol::CycleVelocitie
 
   // Positions at the start of the cycle, sent periodically so the DEM walls cannot drift.
   const bool send_positions =
-      !nodes_.empty() && (cycle == 1 || cycle % static_cast<std::uint64_t>(scene_.coupling.position_interval) == 0);
+      !nodes_.empty() &&
+      (session_cycle == 1 || cycle % static_cast<std::uint64_t>(scene_.coupling.position_interval) == 0);
   out.has_positions = send_positions;
   const std::size_t n = nodes_.size();
   if (send_positions) {
@@ -217,7 +244,7 @@ void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
   }
   column_load_ = f.fy[plate_segment_];
   dem_summary_ = f.summary;
-  record(f.cycle);
+  record(cycle_offset_ + f.cycle);
 }
 
 void CoupledFdmSide::record(std::uint64_t cycle) {
@@ -273,7 +300,8 @@ void CoupledFdmSide::maybe_progress(std::uint64_t cycle, bool force) {
   std::fflush(stdout);
 }
 
-std::optional<std::string> CoupledFdmSide::snapshot_due(std::uint64_t cycle) {
+std::optional<std::string> CoupledFdmSide::snapshot_due(std::uint64_t session_cycle) {
+  const std::uint64_t cycle = cycle_offset_ + session_cycle;
   const auto& s = scene_.coupling.snapshot_settlements;
   if (next_snapshot_ >= s.size() || settlement_ + 1e-15 < s[next_snapshot_]) return std::nullopt;
   while (next_snapshot_ < s.size() && settlement_ + 1e-15 >= s[next_snapshot_]) ++next_snapshot_;
@@ -364,6 +392,179 @@ void CoupledFdmSide::run_alone(double time_step) {
     }
   }
   finish(stop_requested() ? protocol::ShutdownReason::kInterrupted : protocol::ShutdownReason::kComplete);
+}
+
+}  // namespace demfdm::fdm_coupled
+
+// ------------------------------------------------------------------------------------------ checkpoints
+
+namespace demfdm::fdm_coupled {
+namespace {
+
+constexpr char kStateMagic[16] = {'D', 'E', 'M', 'F', 'D', 'M', '-', 'F', 'D', 'M', 'S', 'I', 'D', 'E', '-', '1'};
+
+template <typename T>
+void put(std::ostream& o, const T& v) {
+  o.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <typename T>
+void put_vector(std::ostream& o, const std::vector<T>& v) {
+  put<std::uint64_t>(o, v.size());
+  o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+}
+template <typename T>
+T get(std::istream& i) {
+  T v{};
+  i.read(reinterpret_cast<char*>(&v), sizeof(T));
+  if (!i) throw std::runtime_error("coupled FDM checkpoint is truncated");
+  return v;
+}
+template <typename T>
+void get_vector(std::istream& i, std::vector<T>& v, std::uint64_t limit) {
+  const auto n = get<std::uint64_t>(i);
+  if (n > limit) throw std::runtime_error("coupled FDM checkpoint holds an array longer than its grid allows");
+  v.resize(n);
+  i.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+  if (!i) throw std::runtime_error("coupled FDM checkpoint is truncated");
+}
+
+std::string checkpoint_index_path(const std::string& dir) {
+  return (std::filesystem::path(dir) / "checkpoint.toml").string();
+}
+
+}  // namespace
+
+std::optional<std::string> CoupledFdmSide::checkpoint_due(std::uint64_t session_cycle) {
+  const auto interval = static_cast<std::uint64_t>(scene_.coupling.checkpoint_interval);
+  const std::uint64_t cycle = cycle_offset_ + session_cycle;
+  if (interval == 0 || cycle % interval != 0) return std::nullopt;
+  return fmt::format("cycle-{:010d}", cycle);
+}
+
+void CoupledFdmSide::on_checkpoint_ack(const protocol::CheckpointAck& ack) {
+  if (!ack.ok) {
+    std::fprintf(stderr, "warning: the dem side could not write its checkpoint: %s\n", ack.text.c_str());
+    return;
+  }
+  const std::uint64_t cycle = cycle_offset_ + ack.cycle;
+  const auto dir = std::filesystem::path(options_.out_dir);
+  const std::string name = fmt::format("fdm_checkpoint_cycle-{:010d}.bin", cycle);
+  {
+    std::ofstream out(dir / (name + ".tmp"), std::ios::binary);
+    fdm::write_checkpoint(cell_.model, out);
+    save_state(out);
+    if (!out) throw std::runtime_error("cannot write " + (dir / name).string());
+  }
+  std::filesystem::rename(dir / (name + ".tmp"), dir / name);
+  results_->flush();
+  // The index names the complete pair; replacing it is the commit point.
+  {
+    std::ofstream index(checkpoint_index_path(options_.out_dir) + ".tmp");
+    index << "# The last complete checkpoint pair of this run (scripts/demfdm resume DIR continues from it).\n"
+          << "cycle = " << cycle << "\n"
+          << "fdm = \"" << name << "\"\n"
+          << "dem = \"" << std::filesystem::path(ack.text).filename().string() << "\"\n";
+  }
+  std::filesystem::rename(checkpoint_index_path(options_.out_dir) + ".tmp", checkpoint_index_path(options_.out_dir));
+  // Keep the last two pairs (the previous one in case the newest turns out unreadable).
+  written_checkpoints_.push_back({name, std::filesystem::path(ack.text).filename().string()});
+  while (written_checkpoints_.size() > 2) {
+    std::error_code ec;
+    std::filesystem::remove(dir / written_checkpoints_.front().first, ec);
+    std::filesystem::remove(dir / written_checkpoints_.front().second, ec);
+    written_checkpoints_.erase(written_checkpoints_.begin());
+  }
+}
+
+void CoupledFdmSide::save_state(std::ostream& o) const {
+  o.write(kStateMagic, sizeof(kStateMagic));
+  put(o, cycle_offset_ + cycles_);
+  put(o, dt_);
+  put(o, time_);
+  put(o, footing_velocity_);
+  put(o, settlement_);
+  put<std::uint8_t>(o, loading_ ? 1 : 0);
+  put(o, held_cycles_);
+  put<std::uint8_t>(o, have_loads_ ? 1 : 0);
+  put_vector(o, load_fx_);
+  put_vector(o, load_fy_);
+  put_vector(o, stiffness_nodes_);
+  put_vector(o, stiffness_values_);
+  put(o, dem_summary_);
+  put(o, column_load_);
+  put(o, segment_fx_);
+  put(o, segment_fy_);
+  put(o, applied_fx_);
+  put(o, applied_fy_);
+  put<std::uint64_t>(o, next_snapshot_);
+  put(o, snapshots_written_);
+  put(o, max_ratio_loading_);
+  put(o, max_mean_ratio_loading_);
+  put(o, last_row_);
+  put<std::uint64_t>(o, nodes_.size());
+  for (const auto& p : nodes_) {
+    put(o, p.x);
+    put(o, p.y);
+  }
+}
+
+void CoupledFdmSide::load_state(std::istream& i) {
+  char magic[sizeof(kStateMagic)];
+  i.read(magic, sizeof(magic));
+  if (!i || !std::equal(magic, magic + sizeof(magic), kStateMagic)) {
+    throw std::runtime_error("not a coupled FDM checkpoint (bad magic)");
+  }
+  const std::uint64_t limit = static_cast<std::uint64_t>(cell_.model.grid.node_count()) + 16;
+  cycle_offset_ = get<std::uint64_t>(i);
+  cycles_ = 0;
+  dt_ = get<double>(i);
+  time_ = get<double>(i);
+  footing_velocity_ = get<double>(i);
+  settlement_ = get<double>(i);
+  loading_ = get<std::uint8_t>(i) != 0;
+  held_cycles_ = get<std::int64_t>(i);
+  have_loads_ = get<std::uint8_t>(i) != 0;
+  get_vector(i, load_fx_, limit);
+  get_vector(i, load_fy_, limit);
+  get_vector(i, stiffness_nodes_, limit);
+  get_vector(i, stiffness_values_, limit);
+  dem_summary_ = get<protocol::DemSummary>(i);
+  column_load_ = get<double>(i);
+  segment_fx_ = get<double>(i);
+  segment_fy_ = get<double>(i);
+  applied_fx_ = get<double>(i);
+  applied_fy_ = get<double>(i);
+  next_snapshot_ = static_cast<std::size_t>(get<std::uint64_t>(i));
+  snapshots_written_ = get<std::uint64_t>(i);
+  max_ratio_loading_ = get<double>(i);
+  max_mean_ratio_loading_ = get<double>(i);
+  last_row_ = get<UnitCellHistoryRow>(i);
+  const auto n = get<std::uint64_t>(i);
+  if (n != nodes_.size() || load_fx_.size() != load_nodes_.size()) {
+    throw std::runtime_error("coupled FDM checkpoint belongs to another interface (node counts differ)");
+  }
+  for (auto& p : nodes_) {
+    p.x = get<double>(i);
+    p.y = get<double>(i);
+  }
+}
+
+void CoupledFdmSide::resume_from_checkpoint() {
+  const auto index_path = checkpoint_index_path(options_.out_dir);
+  toml::table index;
+  try {
+    index = toml::parse_file(index_path);
+  } catch (const std::exception& e) {
+    throw protocol::UsageError(fmt::format("cannot resume: no readable checkpoint index '{}' ({})", index_path, e.what()));
+  }
+  const auto fdm_name = index["fdm"].value<std::string>();
+  if (!fdm_name) throw protocol::UsageError(fmt::format("cannot resume: '{}' names no fdm checkpoint", index_path));
+  std::ifstream in(std::filesystem::path(options_.out_dir) / *fdm_name, std::ios::binary);
+  if (!in) throw protocol::UsageError(fmt::format("cannot resume: cannot open '{}'", *fdm_name));
+  cell_.model = fdm::read_checkpoint(in);
+  load_state(in);
+  // The history up to the checkpoint comes along into the new results.h5; the old file is kept beside it.
+  results_->copy_history_until(options_.out_dir, static_cast<double>(cycle_offset_));
 }
 
 }  // namespace demfdm::fdm_coupled

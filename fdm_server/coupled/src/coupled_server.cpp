@@ -53,7 +53,11 @@ int serve_coupled(const protocol::ServerOptions& options) {
   install_stop_signal_handlers();
   std::unique_ptr<CoupledFdmSide> side;
   try {
-    side = std::make_unique<CoupledFdmSide>(*scene, &*root, CoupledFdmSide::Options{options.out_dir, true});
+    side = std::make_unique<CoupledFdmSide>(*scene, &*root,
+                                            CoupledFdmSide::Options{options.out_dir, true, options.resume});
+  } catch (const protocol::UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsageError;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitRuntimeFailure;

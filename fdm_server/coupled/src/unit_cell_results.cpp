@@ -66,6 +66,24 @@ void UnitCellResults::interface_profile(std::uint64_t index, double settlement, 
 
 void UnitCellResults::flush() { history_->flush(); }
 
+void UnitCellResults::copy_history_until(const std::string& out_dir, double last_cycle) {
+  const auto path = (std::filesystem::path(out_dir) / "results.before_resume.h5").string();
+  if (!std::filesystem::exists(path)) return;
+  const H5File old = H5File::open_read_only(path);
+  std::vector<std::vector<double>> columns;
+  for (const auto& name : kColumns) {
+    const std::string ds = "/history/" + name;
+    columns.push_back(old.exists(ds) ? old.read_real_dataset(ds) : std::vector<double>());
+  }
+  const std::size_t rows = columns[0].size();
+  std::vector<double> row(kColumns.size());
+  for (std::size_t r = 0; r < rows && columns[0][r] <= last_cycle; ++r) {
+    for (std::size_t c = 0; c < kColumns.size(); ++c) row[c] = r < columns[c].size() ? columns[c][r] : 0.0;
+    history_->append(row);
+  }
+  history_->flush();
+}
+
 void UnitCellResults::write_summary(const UnitCellSummary& s) {
   history_->flush();
   const std::string json = fmt::format(

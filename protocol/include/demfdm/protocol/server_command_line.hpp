@@ -21,6 +21,7 @@ struct ServerOptions {
   double io_timeout_seconds = 30.0;
   std::string scene;
   std::string out_dir = ".";
+  bool resume = false;  // continue from the last checkpoint in out_dir (the orchestrator's `resume`)
 
   std::chrono::milliseconds io_timeout() const {
     return std::chrono::milliseconds(static_cast<long long>(io_timeout_seconds * 1000.0));

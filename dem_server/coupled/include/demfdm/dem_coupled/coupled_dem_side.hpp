@@ -44,7 +44,9 @@ const char* default_coupled_dem_scene_text();
 // force of the balls on each wall segment and its moment about the segment midpoint.
 class CoupledDemSide final : public protocol::DemSessionHandler {
  public:
-  CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir);
+  // With `resume`, define_interface() restores the model from the checkpoint named by out_dir/checkpoint.toml
+  // (written by the FDM side once both checkpoints of a pair exist) instead of building the column.
+  CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir, bool resume = false);
   ~CoupledDemSide() override;
   std::uint64_t supported_capabilities() const override;
   protocol::InterfaceAck define_interface(const protocol::InterfaceDefinition& definition,
@@ -55,6 +57,8 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   void finish(protocol::ShutdownReason reason) override;
 
  private:
+  void make_output();
+  void resume_from_checkpoint(const protocol::InterfaceDefinition& d);
   void build_by_radius_expansion(double x0, double x1, double y0, double y1);
   CoupledDemScene scene_;
   const ScenarioTable& scenario_;
@@ -67,6 +71,8 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   std::vector<double> stiffness_floor_;  // per node: the wall-contact stiffness of a fully covered wall
   double wall_fx_ = 0.0, wall_fy_ = 0.0;
   bool finished_ = false;
+  bool resume_ = false;
+  std::uint64_t cycle_offset_ = 0;  // cycles before this session (a resumed run)
 };
 
 // dem_server without a subcommand: serves the DEM side of a coupled run. Returns the exit code.

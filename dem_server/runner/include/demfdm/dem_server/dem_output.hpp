@@ -1,4 +1,5 @@
 #pragma once
+#include <span>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ class DemOutput {
   DemOutput(const std::string& out_dir, const ScenarioTable& scenario, std::vector<std::string> history_columns);
   void write_snapshot(const dem::Model& model);
   void append_history(std::initializer_list<double> row) { history_->append(row); }
+  void append_history(std::span<const double> row) { history_->append(row); }
   void set_result(const std::string& name, double value);
   // DIR/checkpoint.bin: the model alone (Model::save), as the coupled mode writes it on request.
   void write_checkpoint(const dem::Model& model);

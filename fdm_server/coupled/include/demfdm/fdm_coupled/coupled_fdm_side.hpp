@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "demfdm/fdm_coupled/clay_unit_cell.hpp"
@@ -29,6 +30,7 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   struct Options {
     std::string out_dir = ".";
     bool progress_lines = true;  // JSON progress lines on stdout (read by scripts/demfdm)
+    bool resume = false;         // continue from the checkpoint named by out_dir/checkpoint.toml
   };
   CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* scenario, Options options);
   ~CoupledFdmSide() override;
@@ -40,6 +42,11 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   bool prepare_cycle(std::uint64_t cycle, protocol::CycleVelocities& out) override;
   void apply_loads(const protocol::CycleForces& forces) override;
   std::optional<std::string> snapshot_due(std::uint64_t cycle) override;
+  // Every coupling.checkpoint_interval cycles: the DEM side writes its checkpoint, then (on its ACK) this side
+  // writes its own and out_dir/checkpoint.toml naming the pair, replaced atomically, so a crash at any moment
+  // leaves the last complete pair to resume from.
+  std::optional<std::string> checkpoint_due(std::uint64_t cycle) override;
+  void on_checkpoint_ack(const protocol::CheckpointAck& ack) override;
   bool interrupted() const override;
   void finish(protocol::ShutdownReason reason) override;
 
@@ -50,6 +57,9 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   const fdm::FdmModel& model() const { return cell_.model; }
 
  private:
+  void save_state(std::ostream& out) const;
+  void load_state(std::istream& in);
+  void resume_from_checkpoint();
   struct ProtocolNode {
     std::int32_t grid_node = -1;  // -1: a virtual node (plate, rigid base) moved by the FDM side itself
     double x = 0.0, y = 0.0;      // position of a virtual node
@@ -96,6 +106,8 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   UnitCellHistoryRow last_row_;
   std::chrono::steady_clock::time_point started_, last_progress_;
   std::uint64_t cycles_ = 0;
+  std::uint64_t cycle_offset_ = 0;  // cycles before this session (a resumed run)
+  std::vector<std::pair<std::string, std::string>> written_checkpoints_;  // (fdm, dem) files of this session
   bool finished_ = false;
 };
 

@@ -45,6 +45,8 @@ class UnitCellResults {
   void interface_profile(std::uint64_t index, double settlement, std::uint64_t cycle, const std::vector<double>& x,
                          const std::vector<double>& y);
   void write_summary(const UnitCellSummary& summary);
+  // A resumed run: appends the rows of out_dir/results.before_resume.h5 with cycle <= last_cycle.
+  void copy_history_until(const std::string& out_dir, double last_cycle);
   void flush();
 
  private:
