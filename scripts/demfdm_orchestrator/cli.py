@@ -19,6 +19,7 @@ DEFAULT_SCENARIO = os.path.join("scenarios", "stone_column_unit_cell.toml")
 DEFAULT_IO_TIMEOUT_S = 30.0
 RUN_RECORD = "run.json"
 UNTREATED_DIR = "untreated"
+UNTREATED_OUTPUTS = ("results.h5", "summary.json", "fdm.h5", "fdm.xdmf")
 
 DESCRIPTION = """\
 demfdm: runs a coupled DEM-FDM analysis of a stone column in soft clay. The DEM side (dem_server: the
@@ -260,6 +261,9 @@ def _run_untreated(fdm_server, out_dir, console):
     console.note(f"untreated reference: {' '.join(shlex.quote(c) for c in command)}")
     try:
         os.makedirs(target, exist_ok=True)
+        for name in UNTREATED_OUTPUTS:  # an earlier reference must not pass for this run's if this one fails
+            if os.path.exists(os.path.join(target, name)):
+                os.unlink(os.path.join(target, name))
         with open(log_path, "w", encoding="utf-8") as log:
             done = subprocess.run(command, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
     except OSError as e:

@@ -136,8 +136,12 @@ def make_figures(args):
         untreated = read_run_results(os.path.join(args.untreated, "results.h5"),
                                      need_history_columns=("settlement", "stress_total"))
     elif os.path.isfile(os.path.join(run_dir, "untreated", "results.h5")):
-        untreated = read_run_results(os.path.join(run_dir, "untreated", "results.h5"),
-                                     need_history_columns=("settlement", "stress_total"))
+        # Found, not asked for: an unreadable one (an untreated run that failed) only loses its curve.
+        try:
+            untreated = read_run_results(os.path.join(run_dir, "untreated", "results.h5"),
+                                         need_history_columns=("settlement", "stress_total"))
+        except BadInput as e:
+            note(f"untreated run left out: {e}")
     out_dir = os.path.join(run_dir, "plots")
     try:
         os.makedirs(out_dir, exist_ok=True)
