@@ -39,7 +39,8 @@ def set_title(fig, what, scenario_title, width_inches):
     """A bold line saying what the figure shows, then the scenario's title in a smaller font, wrapped to the
     figure's width."""
     characters = int(width_inches * 13)
-    fig.suptitle(f"{what}\n" + wrapped_title(scenario_title, characters), fontsize=8.5, linespacing=1.25)
+    fig.suptitle(wrapped_title(what, characters) + "\n" + wrapped_title(scenario_title, characters), fontsize=8.5,
+                 linespacing=1.25)
 
 
 def save(fig, out_dir, name):
