@@ -6,14 +6,15 @@ the settlement passes one of the scenario's snapshot settlements, an interface p
 cycle; at the end, a last profile, grid snapshot and DEM snapshot of the final state. The DEM side also writes a
 snapshot of the column as built, before the first coupled cycle.
 
-Matching rule:
-  FDM  an FDM snapshot belongs to the profile whose `cycle` equals its own `cycle` attribute (the FDM model
-       counts coupled cycles from 0).
-  DEM  the DEM model's cycle counter includes the cycles spent building the column, so a DEM snapshot's
-       coupled cycle is its `cycle` attribute minus that of DEM snapshot 000000 (the as-built state, coupled
-       cycle 0); it belongs to the profile with that cycle.
-  When no cycle matches (e.g. a resumed run whose counters restarted), the order decides: FDM snapshot k + 1
-  and DEM snapshot k + 1 belong to profile k, as written.
+Matching rule (the same for both files): a snapshot shows the state of an interface profile when the positions it
+holds for the interface contain every point of the profile exactly (to POSITION_TOLERANCE): the FDM snapshot's
+node_position has the clay's side nodes themselves, and the DEM walls follow those nodes, so the DEM snapshot's
+walls/node_position holds the very same numbers. The cycle attributes choose the candidate first:
+  FDM  the FDM model counts coupled cycles from 0: the snapshot whose `cycle` equals the profile's;
+  DEM  the DEM model's counter includes the cycles spent building the column: the snapshot whose `cycle` minus
+       that of DEM snapshot 000000 (the as-built state, coupled cycle 0) equals the profile's.
+When the candidate's positions disagree (e.g. a resumed run, whose output files restart with the state at the
+checkpoint), every snapshot is searched for one whose positions do agree; a profile no snapshot shows gets none.
 The profile written at the target settlement and the final one fall on the same cycle when the run ends there:
 one state, kept once (the first profile of that cycle).
 """
@@ -22,6 +23,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 import h5py
+import numpy as np
 
 from .run_results import InterfaceProfile
 
@@ -37,28 +39,56 @@ class MatchedSnapshot:
         return self.profile.settlement
 
 
-def _snapshot_cycles(path):
-    """[(group path, cycle)] of an output file's /snapshots, in order; [] when the file or group is missing."""
+POSITION_TOLERANCE = 1e-9   # m; the positions agree bit for bit, and move micrometres between snapshots
+
+
+def _snapshots(path, positions):
+    """[(group path, cycle, positions [n, 2])] of an output file's /snapshots, in order; [] when the file or the
+    group is missing. `positions`: the dataset of the interface positions inside a snapshot group."""
     if not os.path.isfile(path):
         return []
     try:
         with h5py.File(path, "r") as f:
             if "snapshots" not in f:
                 return []
-            return [(f"/snapshots/{name}", int(f["snapshots"][name].attrs.get("cycle", -1)))
-                    for name in sorted(f["snapshots"].keys())]
+            found = []
+            for name in sorted(f["snapshots"].keys()):
+                g = f["snapshots"][name]
+                xy = np.asarray(g[positions][()], dtype=float).reshape(-1, 2) if positions in g else \
+                    np.zeros((0, 2))
+                found.append((f"/snapshots/{name}", int(g.attrs.get("cycle", -1)), xy))
+            return found
     except OSError:
         return []
 
 
+def shows_profile(positions, profile):
+    """Whether every point of the profile is one of `positions` [n, 2]."""
+    if len(positions) == 0 or len(profile.x) == 0:
+        return False
+    for x, y in zip(profile.x, profile.y):
+        if np.min(np.hypot(positions[:, 0] - x, positions[:, 1] - y)) > POSITION_TOLERANCE:
+            return False
+    return True
+
+
 def _match(profiles, snapshots, offset):
-    """profile index -> group, by cycle (snapshot cycle - offset), else by order (snapshot k + 1 -> profile k)."""
+    """profile index -> group: the snapshot of the profile's cycle (snapshot cycle - offset) if it shows the
+    profile, else the first snapshot that does."""
     by_cycle = {}
-    for group, cycle in snapshots:
-        by_cycle.setdefault(cycle - offset, group)
-    if all(p.cycle in by_cycle for p in profiles):
-        return {i: by_cycle[p.cycle] for i, p in enumerate(profiles)}
-    return {i: snapshots[i + 1][0] for i in range(len(profiles)) if i + 1 < len(snapshots)}
+    for group, cycle, xy in snapshots:
+        by_cycle.setdefault(cycle - offset, (group, xy))
+    found = {}
+    for i, p in enumerate(profiles):
+        candidate = by_cycle.get(p.cycle)
+        if candidate is not None and shows_profile(candidate[1], p):
+            found[i] = candidate[0]
+            continue
+        for group, _, xy in snapshots:
+            if shows_profile(xy, p):
+                found[i] = group
+                break
+    return found
 
 
 def distinct_profiles(profiles):
@@ -75,8 +105,8 @@ def distinct_profiles(profiles):
 def match_snapshots(run_dir, profiles):
     """One MatchedSnapshot per distinct interface profile, in order of settlement snapshots."""
     profiles = distinct_profiles(profiles)
-    dem = _snapshot_cycles(os.path.join(run_dir, "dem.h5"))
-    fdm = _snapshot_cycles(os.path.join(run_dir, "fdm.h5"))
+    dem = _snapshots(os.path.join(run_dir, "dem.h5"), "walls/node_position")
+    fdm = _snapshots(os.path.join(run_dir, "fdm.h5"), "node_position")
     dem_match = _match(profiles, dem, dem[0][1]) if dem else {}
     fdm_match = _match(profiles, fdm, 0) if fdm else {}
     return [MatchedSnapshot(p, dem_match.get(i), fdm_match.get(i)) for i, p in enumerate(profiles)]

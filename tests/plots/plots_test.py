@@ -153,6 +153,27 @@ class PlotsOfCoupledRun(unittest.TestCase, PngChecks):
             self.assertFalse(profile_points_found(first.profile.x, first.profile.y,
                                                   dem[second.dem_group]["walls/node_position"][()]))
 
+    def test_snapshots_matched_by_positions_when_cycles_do_not_line_up(self):
+        # As a resumed run's dem.h5, which starts at the checkpoint: without the as-built snapshot 000000 the
+        # cycle offset is wrong, and the positions must still find each profile's snapshot.
+        sys.path.insert(0, repo_path("scripts"))
+        from demfdm_plots.run_results import read_run_results
+        from demfdm_plots.snapshot_matching import match_snapshots
+        copy = os.path.join(ARGS.work_dir, "no_as_built")
+        shutil.rmtree(copy, ignore_errors=True)
+        os.makedirs(copy)
+        for name in ("results.h5", "dem.h5", "fdm.h5"):
+            shutil.copy(os.path.join(self.out, name), copy)
+        with h5py.File(os.path.join(copy, "dem.h5"), "r+") as f:
+            del f["snapshots/000000"]
+        results = read_run_results(os.path.join(copy, "results.h5"))
+        expected = [m.dem_group for m in match_snapshots(self.out, results.profiles)]
+        self.assertEqual(expected, ["/snapshots/000001", "/snapshots/000002"])
+        self.assertEqual([m.dem_group for m in match_snapshots(copy, results.profiles)], expected)
+        done = plot_results(copy)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(copy, "plots", "force_chains_2mm.png")))
+
     def test_final_stress_concentration_is_the_summary_one(self):
         sys.path.insert(0, repo_path("scripts"))
         from demfdm_plots.run_results import read_run_results
