@@ -6,6 +6,10 @@
 #if defined(__SSE4_2__)
 #include <nmmintrin.h>
 #endif
+#if defined(__SSE4_2__) && defined(__PCLMUL__) && defined(__AVX512F__) && defined(__VPCLMULQDQ__)
+#include <immintrin.h>
+#define DEMFDM_CRC32C_FOLDING 1
+#endif
 
 namespace demfdm::protocol {
 namespace {
@@ -111,14 +115,110 @@ std::uint64_t three_streams(std::uint64_t crc, const unsigned char*& p, std::siz
 
 #endif
 
+#if defined(DEMFDM_CRC32C_FOLDING)
+
+// Folding with carry-less multiplication (Gopal et al., "Fast CRC Computation for Generic Polynomials Using
+// PCLMULQDQ Instruction", Intel 2009), four 128-bit lanes per AVX-512 register. A 128-bit chunk X of the
+// message stands for X(x) * x^(bits after it); moving it forward by D bits is a multiplication by x^D, done
+// on its two 64-bit halves with 33-bit constants K(D + 32) (first half, higher degree in the reflected
+// order) and K(D - 32) (second half), where K(n) = reflect32(x^n mod P) << 1 (the shift absorbs the one-bit
+// offset of a carry-less product of reflected operands). Checked against the paper's gzip constants
+// (K(480) = 0x1c6e41596, K(544) = 0x154442bd4 for D = 512). The result is only congruent modulo P, so the
+// last 128-bit chunk left after folding is reduced by the crc32 instruction itself, which is exact.
+constexpr std::uint32_t kPolynomialNormal = 0x1EDC6F41u;  // the Castagnoli polynomial, x^32 implied
+
+constexpr std::uint64_t fold_constant(unsigned n) {
+  std::uint32_t r = 1;  // x^n mod P by repeated multiplication by x
+  for (unsigned i = 0; i < n; ++i) r = (r & 0x80000000u) ? (r << 1) ^ kPolynomialNormal : r << 1;
+  std::uint32_t reflected = 0;
+  for (int i = 0; i < 32; ++i) reflected |= ((r >> i) & 1u) << (31 - i);
+  return std::uint64_t{reflected} << 1;
+}
+
+// Constants for moving a 128-bit lane forward by `Bits`, evaluated at compile time: the first half's in the
+// low 64 bits. (All four lanes spelled out, and lanes taken apart through memory below, because GCC 12's
+// _mm512_broadcast_i32x4 and lane extracts start from an undefined register and trip -Wmaybe-uninitialized.)
+template <unsigned Bits>
+struct FoldConstants {
+  static constexpr auto first = static_cast<long long>(fold_constant(Bits + 32));
+  static constexpr auto second = static_cast<long long>(fold_constant(Bits - 32));
+  static __m128i x1() { return _mm_set_epi64x(second, first); }
+  static __m512i x4() { return _mm512_set_epi64(second, first, second, first, second, first, second, first); }
+};
+
+// x moved forward by the constants' distance, plus the data that lies there.
+__m512i fold(__m512i x, __m512i k, __m512i data) {
+  return _mm512_ternarylogic_epi64(_mm512_clmulepi64_epi128(x, k, 0x00), _mm512_clmulepi64_epi128(x, k, 0x11),
+                                   data, 0x96);  // three-way XOR
+}
+__m128i fold(__m128i x, __m128i k, __m128i data) {
+  return _mm_xor_si128(_mm_xor_si128(_mm_clmulepi64_si128(x, k, 0x00), _mm_clmulepi64_si128(x, k, 0x11)), data);
+}
+
+constexpr std::size_t kFoldMinimum = 256;
+
+// Consumes all whole 16-byte chunks of a buffer of at least kFoldMinimum bytes; returns the CRC register
+// after them, so the caller finishes the last bytes (under 16) one by one.
+std::uint32_t fold_chunks(std::uint32_t crc, const unsigned char*& p, std::size_t& n) {
+  const __m512i k2048 = FoldConstants<2048>::x4();
+  const __m512i k512 = FoldConstants<512>::x4();
+  const __m128i k128 = FoldConstants<128>::x1();
+  // The running register enters as an XOR into the first four bytes (what the crc32 instruction would do).
+  const __m512i initial = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, static_cast<int>(crc));
+  __m512i x0 = _mm512_xor_si512(_mm512_loadu_si512(p), initial);
+  __m512i x1 = _mm512_loadu_si512(p + 64);
+  __m512i x2 = _mm512_loadu_si512(p + 128);
+  __m512i x3 = _mm512_loadu_si512(p + 192);
+  p += 256;
+  n -= 256;
+  while (n >= 256) {  // four independent registers hide the multiplier's latency
+    x0 = fold(x0, k2048, _mm512_loadu_si512(p));
+    x1 = fold(x1, k2048, _mm512_loadu_si512(p + 64));
+    x2 = fold(x2, k2048, _mm512_loadu_si512(p + 128));
+    x3 = fold(x3, k2048, _mm512_loadu_si512(p + 192));
+    p += 256;
+    n -= 256;
+  }
+  __m512i x = fold(fold(fold(x0, k512, x1), k512, x2), k512, x3);
+  while (n >= 64) {
+    x = fold(x, k512, _mm512_loadu_si512(p));
+    p += 64;
+    n -= 64;
+  }
+  alignas(64) __m128i lanes[4];
+  _mm512_store_si512(lanes, x);
+  __m128i a = lanes[0];
+  a = fold(a, k128, lanes[1]);
+  a = fold(a, k128, lanes[2]);
+  a = fold(a, k128, lanes[3]);
+  while (n >= 16) {
+    a = fold(a, k128, _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+    p += 16;
+    n -= 16;
+  }
+  const std::uint64_t c = _mm_crc32_u64(0, static_cast<std::uint64_t>(_mm_cvtsi128_si64(a)));
+  return static_cast<std::uint32_t>(_mm_crc32_u64(c, static_cast<std::uint64_t>(_mm_extract_epi64(a, 1))));
+}
+
+#endif
+
 }  // namespace
 
-std::uint32_t crc32c_update(std::uint32_t state, std::span<const std::byte> data) {
+namespace detail {
+
+// crc32c_update with or without the folding stage, so that a test can check the stages below it on a host
+// that has folding too. Not in the public header: crc32c_update is the interface.
+std::uint32_t crc32c_update_stages(std::uint32_t state, std::span<const std::byte> data, bool allow_folding) {
   const auto* p = reinterpret_cast<const unsigned char*>(data.data());
   std::size_t n = data.size();
 #if defined(__SSE4_2__)
   // The SSE4.2 crc32 instruction computes exactly CRC-32C; 8 bytes per instruction.
   std::uint64_t c = state;
+#if defined(DEMFDM_CRC32C_FOLDING)
+  if (allow_folding && n >= kFoldMinimum) c = fold_chunks(state, p, n);
+#else
+  (void)allow_folding;
+#endif
   c = three_streams<kLongBlock>(c, p, n, kShiftLong);
   c = three_streams<kMediumBlock>(c, p, n, kShiftMedium);
   c = three_streams<kShortBlock>(c, p, n, kShiftShort);
@@ -143,12 +243,19 @@ std::uint32_t crc32c_update(std::uint32_t state, std::span<const std::byte> data
     p += 8;
     n -= 8;
   }
+  (void)allow_folding;
   while (n > 0) {
     c = (c >> 8) ^ kTables[0][(c ^ *p++) & 0xFFu];
     --n;
   }
   return c;
 #endif
+}
+
+}  // namespace detail
+
+std::uint32_t crc32c_update(std::uint32_t state, std::span<const std::byte> data) {
+  return detail::crc32c_update_stages(state, data, true);
 }
 
 }  // namespace demfdm::protocol

@@ -10,6 +10,13 @@
 
 using namespace demfdm::protocol;
 
+namespace demfdm::protocol::detail {
+// Internal entry of protocol/src/crc32c.cpp: the same CRC with the carry-less folding stage switched off, so
+// the crc32-instruction stages (three streams, then serial) are checked on every length here even on a host
+// whose crc32c_update folds everything from 256 bytes on.
+std::uint32_t crc32c_update_stages(std::uint32_t state, std::span<const std::byte> data, bool allow_folding);
+}  // namespace demfdm::protocol::detail
+
 namespace {
 
 std::uint32_t reference_crc32c(const std::byte* data, std::size_t n) {
@@ -45,6 +52,20 @@ TEST(ProtocolCrc32cFast, EveryLengthUpTo4096MatchesTheBytewiseReference) {
   const auto data = pseudo_random_bytes(4096);
   for (std::size_t n = 0; n <= data.size(); ++n) {
     ASSERT_EQ(crc32c(std::span(data).first(n)), reference_crc32c(data.data(), n)) << "length " << n;
+  }
+}
+
+TEST(ProtocolCrc32cFast, StagesWithoutFoldingMatchTheBytewiseReference) {
+  const auto data = pseudo_random_bytes(40000);
+  auto without_folding = [&](std::size_t offset, std::size_t n) {
+    return crc32c_end(detail::crc32c_update_stages(crc32c_begin(), std::span(data).subspan(offset, n), false));
+  };
+  for (std::size_t n = 0; n <= 4096; ++n) {
+    ASSERT_EQ(without_folding(0, n), reference_crc32c(data.data(), n)) << "length " << n;
+  }
+  for (std::size_t n : {std::size_t{6143}, std::size_t{6144}, std::size_t{6456}, std::size_t{9664},
+                        std::size_t{25656}, std::size_t{38464}}) {
+    ASSERT_EQ(without_folding(5, n), reference_crc32c(data.data() + 5, n)) << "length " << n;
   }
 }
 
