@@ -156,6 +156,19 @@ const ExpectedExit kRefused{{kExitProtocolError}, true};
 const ExpectedExit kEnded{{kExitSuccess}, false};
 const ExpectedExit kLinkLost{{kExitProtocolError}, true};
 
+// The silent-peer check's verdict: a spawned peer must give up (exit 3, an `error:` line) once its own
+// --io-timeout has passed, and not before. Without a spawned peer its exit cannot be observed.
+void expect_peer_gives_up(Session& s, const KitOptions& o) {
+  if (!s.spawned()) return;
+  const auto t0 = Clock::now();
+  const auto e = s.wait_peer(s.peer_timeout() + milliseconds(10000));
+  const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (!e.exited) fail("peer did not give up on a silent peer (hang)");
+  if (e.code != kExitProtocolError) fail(fmt::format("peer exited {} on a silent peer, expected 3", e.code));
+  if (waited < 0.8 * o.peer_io_timeout) fail(fmt::format("peer gave up after {:.2f} s, before its --io-timeout", waited));
+  if (e.stderr_text.find("error:") == std::string::npos) fail("peer printed no `error:` line");
+}
+
 // Re-seals a hand-edited frame (checksum over header-with-zero-checksum + payload).
 void reseal(std::vector<std::byte>& b) {
   store_le<std::uint32_t>(b.data() + 24, 0);
@@ -392,14 +405,7 @@ std::vector<std::pair<std::string, Check>> dem_checks() {
     Session s(o, t);
     FdmKit k;
     k.start(s);
-    if (!s.spawned()) return;  // needs the peer's exit to be observable
-    const auto t0 = Clock::now();
-    const auto e = s.wait_peer(s.peer_timeout() + milliseconds(10000));
-    const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!e.exited) fail("peer did not give up on a silent peer (hang)");
-    if (e.code != kExitProtocolError) fail(fmt::format("peer exited {} on a silent peer, expected 3", e.code));
-    if (waited < 0.8 * o.peer_io_timeout) fail(fmt::format("peer gave up after {:.2f} s, before its --io-timeout", waited));
-    if (e.stderr_text.find("error:") == std::string::npos) fail("peer printed no `error:` line");
+    expect_peer_gives_up(s, o);
   });
   c.emplace_back("orderly_shutdown", [](const KitOptions& o, const std::string& t) {
     Session s(o, t);
@@ -691,14 +697,7 @@ std::vector<std::pair<std::string, Check>> fdm_checks() {
     DemKit k;
     k.start(s);
     if (!k.next(s, 1)) fail("SHUTDOWN before the first cycle");
-    if (!s.spawned()) return;
-    const auto t0 = Clock::now();
-    const auto e = s.wait_peer(s.peer_timeout() + milliseconds(10000));
-    const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!e.exited) fail("peer did not give up on a silent peer (hang)");
-    if (e.code != kExitProtocolError) fail(fmt::format("peer exited {} on a silent peer, expected 3", e.code));
-    if (waited < 0.8 * o.peer_io_timeout) fail(fmt::format("peer gave up after {:.2f} s, before its --io-timeout", waited));
-    if (e.stderr_text.find("error:") == std::string::npos) fail("peer printed no `error:` line");
+    expect_peer_gives_up(s, o);
   });
   c.emplace_back("orderly_shutdown", [](const KitOptions& o, const std::string& t) {
     // Serve every cycle with the loads of spring-backed walls (as mock_dem does) until the FDM side ends
