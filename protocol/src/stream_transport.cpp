@@ -104,16 +104,19 @@ struct StreamTransport::Impl {
   // Reads at least `at_least` and at most `capacity` bytes, until `deadline` (operation_aborted then). With
   // `wait_at_once` the first call blocks for `first_wait` (the caller's whole timeout, which stays the same
   // from frame to frame, so SO_RCVTIMEO is not set again); otherwise the first call only takes what has
-  // arrived (a payload usually comes with its header) and the timeout is set only if it must wait.
+  // arrived (a payload usually comes with its header). Every later wait is bounded by the time left, set
+  // just before it: after a partial read the next call takes what is there, and only when that is nothing
+  // does it set SO_RCVTIMEO to deadline - now and block.
   Completion read_at_least(std::byte* data, std::size_t at_least, std::size_t capacity, Clock::time_point deadline,
                            bool wait_at_once, Clock::duration first_wait) {
     Completion c;
-    bool waiting = wait_at_once;
-    if (waiting) set_receive_timeout(first_wait, c.error);
+    bool may_block = wait_at_once;
+    if (may_block) set_receive_timeout(first_wait, c.error);
     while (!c.error && c.bytes < at_least) {
-      const ssize_t n = ::recv(fd(), data + c.bytes, capacity - c.bytes, waiting ? 0 : MSG_DONTWAIT);
+      const ssize_t n = ::recv(fd(), data + c.bytes, capacity - c.bytes, may_block ? 0 : MSG_DONTWAIT);
       if (n > 0) {
         c.bytes += static_cast<std::size_t>(n);
+        may_block = false;  // the timeout last set may be more than the time left
         continue;
       }
       if (n == 0) {
@@ -121,7 +124,10 @@ struct StreamTransport::Impl {
         break;
       }
       const int err = errno;
-      if (err == EINTR) continue;
+      if (err == EINTR) {
+        may_block = false;
+        continue;
+      }
       if (err != EAGAIN && err != EWOULDBLOCK) {
         c.error = error_code(err, asio::error::get_system_category());
         break;
@@ -131,7 +137,7 @@ struct StreamTransport::Impl {
         c.error = asio::error::operation_aborted;
         break;
       }
-      waiting = true;
+      may_block = true;
       set_receive_timeout(deadline - now, c.error);
     }
     return c;
