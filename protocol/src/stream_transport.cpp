@@ -2,15 +2,15 @@
 
 #include <fmt/format.h>
 #include <poll.h>
-#include <sys/time.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/time.h>
 #include <sys/un.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <array>
+#include <cerrno>
 #include <boost/asio/generic/stream_protocol.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -38,7 +38,7 @@ bool is_peer_gone(const error_code& ec) {
 
 long long to_ms(std::chrono::milliseconds d) { return static_cast<long long>(d.count()); }
 
-// What the completion handler of the one pending operation reports.
+// What a frame transfer, or the completion handler of a connect, reports.
 struct Completion {
   bool done = false;
   error_code error;
