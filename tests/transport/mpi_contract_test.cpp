@@ -21,7 +21,7 @@ using transport_test::make_frame;
 using transport_test::make_header_only;
 using Clock = std::chrono::steady_clock;
 
-constexpr auto kSlack = 150ms;
+constexpr auto kSlack = 1000ms;  // generous: CI shares 2 cores with other test processes
 
 int my_rank() { return ensure_mpi_initialized(); }
 

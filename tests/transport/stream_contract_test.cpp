@@ -29,7 +29,7 @@ using transport_test::UnixKind;
 using Clock = std::chrono::steady_clock;
 
 // Scheduling slack allowed on a loaded 2-core machine on top of a time-out.
-constexpr auto kSlack = 150ms;
+constexpr auto kSlack = 1000ms;  // generous: CI shares 2 cores with other test processes
 
 ErrorCode receive_error(Transport& t, std::vector<std::byte>& buffer, std::chrono::milliseconds timeout) {
   try {

@@ -9,11 +9,12 @@
 
 namespace demfdm::protocol {
 
-// Frames over a connected byte stream: TCP (TCP_NODELAY set) or a Unix domain socket, through Boost.Asio.
-// The socket is non-blocking: bytes the kernel already holds (or can take) move at once, and only a socket
-// that runs dry is waited on, by an Asio async_wait driven with io_context::run_one_until(deadline) (the
-// time-out pattern of Asio's blocking_tcp_client example). The wait's handler lives in a fixed block, so
-// the steady-state frame path does not allocate.
+// Frames over a connected byte stream: TCP (TCP_NODELAY set) or a Unix domain socket, through Boost.Asio
+// (connect, accept, bind and socket options). A receive is a blocking read bounded by SO_RCVTIMEO, so a frame
+// that is already there costs one recv; a wait that ends early is resumed for the time left, and after a
+// partial frame the next wait is bounded by what is left of the frame's deadline. A send is non-blocking
+// (MSG_DONTWAIT | MSG_NOSIGNAL) and waits, bounded by the send time-out, only when the socket buffer is full.
+// The steady-state frame path does not allocate.
 class StreamTransport final : public Transport {
  public:
   struct Impl;
