@@ -542,14 +542,18 @@ void check_tag(const std::string& tag, std::uint64_t cycle) {
 }
 }  // namespace
 
-void decode_payload(const FrameView& f, CheckpointRequest& out, Version own) {
-  expect_type(f, MessageType::kCheckpointRequest);
+// CHECKPOINT_REQUEST and SNAPSHOT_REQUEST share one layout: a tag (SPEC.md 5.8, 5.9).
+template <typename TaggedRequest>
+void decode_tagged_request(const FrameView& f, TaggedRequest& out, Version own) {
+  expect_type(f, TaggedRequest::kType);
   PayloadReader r(f.payload, f.header.cycle);
   out.cycle = f.header.cycle;
   out.tag = r.get_string("tag", kMaxShortString);
   check_tag(out.tag, out.cycle);
   finish_payload(f, r, own);
 }
+
+void decode_payload(const FrameView& f, CheckpointRequest& out, Version own) { decode_tagged_request(f, out, own); }
 
 void decode_payload(const FrameView& f, CheckpointAck& out, Version own) {
   expect_type(f, MessageType::kCheckpointAck);
@@ -564,14 +568,7 @@ void decode_payload(const FrameView& f, CheckpointAck& out, Version own) {
   finish_payload(f, r, own);
 }
 
-void decode_payload(const FrameView& f, SnapshotRequest& out, Version own) {
-  expect_type(f, MessageType::kSnapshotRequest);
-  PayloadReader r(f.payload, f.header.cycle);
-  out.cycle = f.header.cycle;
-  out.tag = r.get_string("tag", kMaxShortString);
-  check_tag(out.tag, out.cycle);
-  finish_payload(f, r, own);
-}
+void decode_payload(const FrameView& f, SnapshotRequest& out, Version own) { decode_tagged_request(f, out, own); }
 
 void decode_payload(const FrameView& f, Shutdown& out, Version own) {
   expect_type(f, MessageType::kShutdown);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "demfdm/common/exit_codes.hpp"
@@ -37,6 +38,12 @@ std::string read_token(const std::string& path) {
                                  kMaxShortString));
   }
   return token;
+}
+
+void ensure_out_dir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw UsageError(fmt::format("cannot create output directory '{}': {}", dir, ec.message()));
 }
 
 std::unique_ptr<Channel> open_channel(const ServerOptions& o) {

@@ -340,9 +340,7 @@ int serve_coupled(const protocol::ServerOptions& options) {
                      : ScenarioTable::from_file(options.scene));
     scene.emplace(read_coupled_dem_scene(*root));
     policy.token = protocol::read_token(options.token_file);
-    std::error_code ec;
-    std::filesystem::create_directories(options.out_dir, ec);
-    if (ec) throw protocol::UsageError(fmt::format("cannot create output directory '{}': {}", options.out_dir, ec.message()));
+    protocol::ensure_out_dir(options.out_dir);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitUsageError;

@@ -21,11 +21,6 @@ ScenarioTable load_scene(const std::string& path) {
   return ScenarioTable::from_file(path);
 }
 
-void make_out_dir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw protocol::UsageError(fmt::format("cannot create output directory '{}': {}", dir, ec.message()));
-}
 
 }  // namespace
 
@@ -41,7 +36,7 @@ int serve_coupled(const protocol::ServerOptions& options) {
       throw root->error("cell.column_length", "= 0: a coupled run needs a column (run the untreated cell with `fdm_server run`)");
     }
     session.token = protocol::read_token(options.token_file);
-    make_out_dir(options.out_dir);
+    protocol::ensure_out_dir(options.out_dir);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitUsageError;
@@ -106,7 +101,7 @@ int run_untreated_cell(const std::string& path, const std::string& out_dir, doub
     scene.cell.plane_strain.column_half_width = 0.0;
     scene.cell.area_ratio = 0.0;
     scene.grid.column_half_width = 0.0;
-    make_out_dir(out_dir);
+    protocol::ensure_out_dir(out_dir);
     install_stop_signal_handlers();
     CoupledFdmSide side(scene, &root, CoupledFdmSide::Options{out_dir, !quiet});
     side.run_alone(time_step);

@@ -40,6 +40,9 @@ void add_server_options(CLI::App& app, ServerOptions& options);
 // Empty `path` gives the empty token. Throws UsageError naming the file.
 std::string read_token(const std::string& path);
 
+// Creates --out DIR (and parents) if missing; throws UsageError naming the directory when it cannot.
+void ensure_out_dir(const std::string& dir);
+
 // Listens (accepting one peer within the I/O timeout) or connects (retrying until the timeout), per the
 // options. Throws UsageError when neither or both of --listen/--connect are given or the address is bad.
 std::unique_ptr<Channel> open_channel(const ServerOptions& options);
