@@ -10,6 +10,8 @@ Channel::Channel(std::unique_ptr<Transport> transport, std::chrono::milliseconds
 void Channel::send_raw(std::span<const std::byte> bytes) {
   ++send_sequence_;
   transport_->send_frame(bytes);
+  traffic_.bytes_sent += bytes.size();
+  ++traffic_.frames_sent;
 }
 
 void Channel::require_type(const FrameView& f, MessageType type) {
@@ -24,6 +26,8 @@ void Channel::require_type(const FrameView& f, MessageType type) {
 const FrameView& Channel::receive() {
   for (;;) {
     transport_->receive_frame(receive_buffer_, io_timeout_);
+    traffic_.bytes_received += receive_buffer_.size();
+    ++traffic_.frames_received;
     current_ = open_frame(receive_buffer_);
     const FrameHeader& h = current_.header;
     if (h.sequence != receive_sequence_) {

@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <optional>
+#include <string>
+#include <utility>
+
 #include "demfdm/protocol/handshake.hpp"
 
 namespace demfdm::protocol {
@@ -26,6 +30,21 @@ void check_cycle(std::uint64_t got, std::uint64_t expected, const char* what) {
   }
 }
 
+// Names of the capability bits in `bits`, for messages.
+std::string capability_names(std::uint64_t bits) {
+  static constexpr std::pair<std::uint64_t, const char*> kNames[] = {
+      {capability::kNodeStiffness, "node_stiffness"},
+      {capability::kCheckpoint, "checkpoint"},
+      {capability::kSnapshot, "snapshot"},
+      {capability::kConcurrentExchange, "concurrent_exchange"}};
+  std::string text;
+  for (const auto& [bit, name] : kNames) {
+    if (bits & bit) text += (text.empty() ? "" : ", ") + std::string(name);
+  }
+  if (bits & ~capability::kAllKnown) text += fmt::format("{}0x{:x}", text.empty() ? "" : ", ", bits & ~capability::kAllKnown);
+  return text;
+}
+
 }  // namespace
 
 FdmSessionResult drive_fdm_session(Channel& channel, FdmSessionHandler& handler, const FdmSessionOptions& options) {
@@ -39,6 +58,13 @@ FdmSessionResult drive_fdm_session(Channel& channel, FdmSessionHandler& handler,
   hello.software = options.software;
   const Welcome welcome = initiate_handshake(channel, hello);
   const std::uint64_t accepted = welcome.capabilities;
+  if (const std::uint64_t missing = handler.required_capabilities() & ~accepted) {
+    throw ProtocolError(ErrorCode::kUnsupportedVersion,
+                        fmt::format("the dem side ({}) does not accept capability {}, which this fdm side needs "
+                                    "(SPEC.md section 4)",
+                                    welcome.software, capability_names(missing)),
+                        0);
+  }
 
   const InterfaceDefinition definition = handler.interface_definition();
   channel.send(definition);
@@ -56,60 +82,109 @@ FdmSessionResult drive_fdm_session(Channel& channel, FdmSessionHandler& handler,
   CycleVelocities velocities;
   CycleForces forces;
   FdmSessionResult result;
-  std::uint64_t cycle = 0;
+  result.concurrent = (accepted & capability::kConcurrentExchange) != 0;
+  std::uint64_t cycle = 0;  // the last cycle whose velocities were sent
   auto end_session = [&](ShutdownReason reason) {
     channel.send(Shutdown{cycle, reason});
     ShutdownAck done;
     receive_reply(channel, done, "SHUTDOWN");
     check_cycle(done.cycle, cycle, "SHUTDOWN_ACK");
+    handler.on_traffic(channel.traffic());
     handler.finish(reason);
     channel.close();
     result.cycles = cycle;
     result.reason = reason;
     return result;
   };
-
-  for (;;) {
-    if (handler.interrupted()) return end_session(ShutdownReason::kInterrupted);
-    if (!handler.prepare_cycle(cycle + 1, velocities)) return end_session(ShutdownReason::kComplete);
-    ++cycle;
-    velocities.cycle = cycle;
+  auto send_velocities = [&](std::uint64_t n) {
+    velocities.cycle = n;
     channel.send(velocities);
+  };
+  // The reply to CYCLE_VELOCITIES(n), checked against the interface and the capabilities.
+  auto receive_forces = [&](std::uint64_t n) {
     receive_reply(channel, forces, "CYCLE_VELOCITIES");
-    check_cycle(forces.cycle, cycle, "CYCLE_FORCES");
+    check_cycle(forces.cycle, n, "CYCLE_FORCES");
     if (forces.segment_count() != definition.segment_count()) {
       throw ProtocolError(ErrorCode::kCountMismatch,
-                          fmt::format("CYCLE_FORCES at cycle {} has {} segments; the interface has {}", cycle,
+                          fmt::format("CYCLE_FORCES at cycle {} has {} segments; the interface has {}", n,
                                       forces.segment_count(), definition.segment_count()),
-                          cycle);
+                          n);
     }
     if (forces.has_stiffness) {
       if (!(accepted & capability::kNodeStiffness)) {
         throw ProtocolError(ErrorCode::kMalformed,
-                            fmt::format("CYCLE_FORCES at cycle {} carries node stiffness, a capability not agreed", cycle),
-                            cycle);
+                            fmt::format("CYCLE_FORCES at cycle {} carries node stiffness, a capability not agreed", n),
+                            n);
       }
       if (forces.node_stiffness.size() != definition.node_count()) {
         throw ProtocolError(ErrorCode::kCountMismatch,
                             fmt::format("CYCLE_FORCES at cycle {} has stiffness for {} nodes; the interface has {}",
-                                        cycle, forces.node_stiffness.size(), definition.node_count()),
-                            cycle);
+                                        n, forces.node_stiffness.size(), definition.node_count()),
+                            n);
       }
     }
-    handler.apply_loads(forces);
+  };
+  auto checkpoint = [&](std::uint64_t n, const std::string& tag) {
+    channel.send(CheckpointRequest{n, tag});
+    CheckpointAck reply;
+    receive_reply(channel, reply, "CHECKPOINT_REQUEST");
+    check_cycle(reply.cycle, n, "CHECKPOINT_ACK");
+    handler.on_checkpoint_ack(reply);
+  };
+  auto checkpoint_due = [&](std::uint64_t n) -> std::optional<std::string> {
+    if (!(accepted & capability::kCheckpoint)) return std::nullopt;
+    return handler.checkpoint_due(n);
+  };
+  auto snapshot_due = [&](std::uint64_t n) -> std::optional<std::string> {
+    if (!(accepted & capability::kSnapshot)) return std::nullopt;
+    return handler.snapshot_due(n);
+  };
 
-    if (accepted & capability::kCheckpoint) {
-      if (auto tag = handler.checkpoint_due(cycle)) {
-        channel.send(CheckpointRequest{cycle, *tag});
-        CheckpointAck reply;
-        receive_reply(channel, reply, "CHECKPOINT_REQUEST");
-        check_cycle(reply.cycle, cycle, "CHECKPOINT_ACK");
-        handler.on_checkpoint_ack(reply);
-      }
+  if (!result.concurrent) {
+    // Serial exchange (SPEC.md section 1): each cycle waits for its reply before the next is computed.
+    for (;;) {
+      if (handler.interrupted()) return end_session(ShutdownReason::kInterrupted);
+      if (!handler.prepare_cycle(cycle + 1, velocities)) return end_session(ShutdownReason::kComplete);
+      send_velocities(++cycle);
+      receive_forces(cycle);
+      handler.apply_loads(forces);
+      if (auto tag = checkpoint_due(cycle)) checkpoint(cycle, *tag);
+      if (auto tag = snapshot_due(cycle)) channel.send(SnapshotRequest{cycle, *tag});
     }
-    if (accepted & capability::kSnapshot) {
-      if (auto tag = handler.snapshot_due(cycle)) channel.send(SnapshotRequest{cycle, *tag});
+  }
+
+  // Concurrent exchange (SPEC.md section 4, `concurrent_exchange`): while the DEM side computes cycle n, this
+  // side computes cycle n + 1 with the loads of cycle n - 1; then it reads the reply to n, sends n + 1 at once
+  // (so the DEM side waits as little as possible) and only then hands the reply to the handler. One request
+  // is outstanding at a time. A checkpoint, the end of the run and an interruption first wait for the
+  // outstanding reply, so they happen between cycles on both sides; the handler keeps the pending loads, so
+  // the results do not depend on where that happened.
+  if (handler.interrupted()) return end_session(ShutdownReason::kInterrupted);
+  if (!handler.prepare_cycle(1, velocities)) return end_session(ShutdownReason::kComplete);
+  send_velocities(++cycle);
+  for (;;) {
+    const auto checkpoint_tag = checkpoint_due(cycle);
+    const bool stop = handler.interrupted();
+    if (checkpoint_tag || stop) {
+      receive_forces(cycle);
+      handler.apply_loads(forces);
+      if (checkpoint_tag) checkpoint(cycle, *checkpoint_tag);
+      if (auto tag = snapshot_due(cycle)) channel.send(SnapshotRequest{cycle, *tag});
+      if (stop) return end_session(ShutdownReason::kInterrupted);
+      if (!handler.prepare_cycle(cycle + 1, velocities)) return end_session(ShutdownReason::kComplete);
+      send_velocities(++cycle);
+      continue;
     }
+    // The snapshot of cycle n is taken on this side before cycle n + 1 is computed; the DEM side is asked for
+    // its own before it receives cycle n + 1.
+    const auto snapshot_tag = snapshot_due(cycle);
+    const bool more = handler.prepare_cycle(cycle + 1, velocities);
+    receive_forces(cycle);
+    if (snapshot_tag) channel.send(SnapshotRequest{cycle, *snapshot_tag});
+    if (more) send_velocities(cycle + 1);
+    handler.apply_loads(forces);
+    if (!more) return end_session(ShutdownReason::kComplete);
+    ++cycle;
   }
 }
 

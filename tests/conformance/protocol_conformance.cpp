@@ -242,6 +242,10 @@ struct FdmKit {
   }
   CycleForces cycle(Session& s, std::uint64_t n, double side_speed = 0.0, double plate_speed = 0.0) {
     s.ch().send(velocities(n, side_speed, plate_speed));
+    return forces(s, n);
+  }
+  // The reply to CYCLE_VELOCITIES(n), checked.
+  CycleForces forces(Session& s, std::uint64_t n) {
     CycleForces f;
     s.ch().receive_as(f);
     if (f.cycle != n) fail(fmt::format("CYCLE_FORCES carries cycle {}, expected {}", f.cycle, n));
@@ -277,6 +281,33 @@ std::vector<std::pair<std::string, Check>> dem_checks() {
     s.ch().send(Shutdown{0, ShutdownReason::kComplete});
     ShutdownAck ack;
     s.ch().receive_as(ack);
+    s.finish(kEnded);
+  });
+  c.emplace_back("concurrent_exchange", [](const KitOptions& o, const std::string& t) {
+    // With concurrent_exchange accepted the FDM side sends CYCLE_VELOCITIES(n + 1) before it reads
+    // CYCLE_FORCES(n): every request must still get its own reply, in order. A DEM side that does not accept
+    // the capability has nothing to show here (it is optional).
+    Session s(o, t);
+    FdmKit k;
+    Hello h = k.hello(t);
+    h.capabilities |= capability::kConcurrentExchange;
+    const Welcome w = initiate_handshake(s.ch(), h);
+    k.accepted = w.capabilities;
+    k.define(s);
+    std::uint64_t last = 0;
+    if (k.accepted & capability::kConcurrentExchange) {
+      constexpr std::uint64_t kCycles = 20;
+      s.ch().send(k.velocities(1, 0.0, 0.0));
+      for (std::uint64_t n = 1; n <= kCycles; ++n) {
+        if (n < kCycles) s.ch().send(k.velocities(n + 1, 1.0e-3, 0.0));
+        (void)k.forces(s, n);
+      }
+      last = kCycles;
+    }
+    s.ch().send(Shutdown{last, ShutdownReason::kComplete});
+    ShutdownAck ack;
+    s.ch().receive_as(ack);
+    if (ack.cycle != last) fail(fmt::format("SHUTDOWN_ACK carries cycle {}, expected {}", ack.cycle, last));
     s.finish(kEnded);
   });
   c.emplace_back("version_no_overlap", [](const KitOptions& o, const std::string& t) {

@@ -52,7 +52,10 @@ class ContinuumColumn final : public DemSessionHandler {
  public:
   explicit ContinuumColumn(ColumnMaterial mat) : mat_(mat) {}
 
-  std::uint64_t supported_capabilities() const override { return capability::kSnapshot | capability::kNodeStiffness; }
+  // concurrent_exchange costs a DEM side nothing: it answers its requests in order.
+  std::uint64_t supported_capabilities() const override {
+    return capability::kSnapshot | capability::kNodeStiffness | capability::kConcurrentExchange;
+  }
 
   InterfaceAck define_interface(const InterfaceDefinition& d, std::uint64_t accepted) override {
     def_ = d;

@@ -16,8 +16,12 @@ namespace {
 
 class MockDemHandler final : public DemSessionHandler {
  public:
-  MockDemHandler(double k, bool reverse) : reverse_(reverse) { walls_.k = k; }
-  std::uint64_t supported_capabilities() const override { return capability::kNodeStiffness | capability::kSnapshot; }
+  MockDemHandler(double k, bool reverse, bool concurrent) : reverse_(reverse), concurrent_(concurrent) { walls_.k = k; }
+  // concurrent_exchange costs a DEM side nothing (it answers in order); --no-concurrent withholds it so tests
+  // can show an FDM side that needs it refuses to run without.
+  std::uint64_t supported_capabilities() const override {
+    return capability::kNodeStiffness | capability::kSnapshot | (concurrent_ ? capability::kConcurrentExchange : 0);
+  }
   InterfaceAck define_interface(const InterfaceDefinition& d, std::uint64_t accepted) override {
     walls_.define(d);
     stiffness_ = (accepted & capability::kNodeStiffness) != 0;
@@ -46,6 +50,7 @@ class MockDemHandler final : public DemSessionHandler {
   mocks::SpringWalls walls_;
   bool stiffness_ = false;
   bool reverse_ = false;
+  bool concurrent_ = true;
 };
 
 }  // namespace
@@ -63,6 +68,8 @@ int main(int argc, char** argv) {
   std::string fault;
   app.add_option("--fault", fault, "misbehave on purpose: reverse-forces (loads with the wrong sign)")
       ->check(CLI::IsMember({"reverse-forces"}));
+  bool no_concurrent = false;
+  app.add_flag("--no-concurrent", no_concurrent, "do not accept the concurrent_exchange capability");
   if (auto code = parse_command_line(app, argc, argv)) return *code;
   DemHandshakePolicy policy;
   try {
@@ -73,7 +80,7 @@ int main(int argc, char** argv) {
   }
   return run_server_session(options, [&](Channel& channel) {
     policy.software = fmt::format("mock_dem ({})", code_version());
-    MockDemHandler handler(k, fault == "reverse-forces");
+    MockDemHandler handler(k, fault == "reverse-forces", !no_concurrent);
     serve_dem_session(channel, handler, policy);
   });
 }

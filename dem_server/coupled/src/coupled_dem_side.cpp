@@ -81,7 +81,9 @@ CoupledDemSide::CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable
 CoupledDemSide::~CoupledDemSide() = default;
 
 std::uint64_t CoupledDemSide::supported_capabilities() const {
-  return protocol::capability::kNodeStiffness | protocol::capability::kSnapshot | protocol::capability::kCheckpoint;
+  // concurrent_exchange needs nothing of this side: it answers its requests in order (SPEC.md section 4).
+  return protocol::capability::kNodeStiffness | protocol::capability::kSnapshot | protocol::capability::kCheckpoint |
+         protocol::capability::kConcurrentExchange;
 }
 
 protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::InterfaceDefinition& d, std::uint64_t accepted) {
@@ -351,7 +353,14 @@ int serve_coupled(const protocol::ServerOptions& options) {
   policy.software = fmt::format("dem_server ({})", code_version());
   CoupledDemSide side(*scene, *root, options.out_dir, options.resume);
   const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
-    protocol::serve_dem_session(channel, side, policy);
+    const std::uint64_t cycles = protocol::serve_dem_session(channel, side, policy);
+    // This side writes no summary: its traffic goes to its log (dem.log in a run directory).
+    const auto& t = channel.traffic();
+    std::fprintf(stderr, "dem side: %llu cycles, %llu bytes sent (%.1f per cycle), %llu bytes received (%.1f per cycle)\n",
+                 static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(t.bytes_sent),
+                 cycles > 0 ? static_cast<double>(t.bytes_sent) / static_cast<double>(cycles) : 0.0,
+                 static_cast<unsigned long long>(t.bytes_received),
+                 cycles > 0 ? static_cast<double>(t.bytes_received) / static_cast<double>(cycles) : 0.0);
   });
   try {
     side.finish(protocol::ShutdownReason::kFailureElsewhere);

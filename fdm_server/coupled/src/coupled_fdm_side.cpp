@@ -53,7 +53,13 @@ std::uint64_t CoupledFdmSide::offered_capabilities() const {
   std::uint64_t c = protocol::capability::kSnapshot;
   if (scene_.coupling.checkpoint_interval > 0) c |= protocol::capability::kCheckpoint;
   if (scene_.coupling.use_node_stiffness) c |= protocol::capability::kNodeStiffness;
+  if (scene_.coupling.mode == CouplingMode::concurrent) c |= protocol::capability::kConcurrentExchange;
   return c;
+}
+
+// coupling.mode = "concurrent" is not quietly run serial against a DEM side that cannot overlap.
+std::uint64_t CoupledFdmSide::required_capabilities() const {
+  return scene_.coupling.mode == CouplingMode::concurrent ? protocol::capability::kConcurrentExchange : 0;
 }
 
 // Protocol nodes: the clay's interface nodes walked so that the column lies on the left of every segment
@@ -106,8 +112,10 @@ void CoupledFdmSide::build_interface() {
   }
   // Every grid node of the chain receives loads.
   load_nodes_.assign(chain.begin(), chain.end());
-  load_fx_.assign(chain.size(), 0.0);
-  load_fy_.assign(chain.size(), 0.0);
+  for (auto& l : loads_) {
+    l.fx.assign(chain.size(), 0.0);
+    l.fy.assign(chain.size(), 0.0);
+  }
 }
 
 protocol::InterfaceDefinition CoupledFdmSide::interface_definition() {
@@ -119,6 +127,7 @@ protocol::InterfaceDefinition CoupledFdmSide::interface_definition() {
 
 void CoupledFdmSide::on_interface_ack(const protocol::InterfaceAck& ack, std::uint64_t accepted) {
   accepted_ = accepted;
+  exchange_lag_ = (accepted & protocol::capability::kConcurrentExchange) != 0 ? 2 : 1;
   const double limit = ack.critical_time_step;
   if (cycle_offset_ > 0) {
     // A resumed run keeps its step (the DEM side reports half its critical step, so up to twice that is safe).
@@ -174,10 +183,13 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
     }
   }
 
-  if (have_loads_) fdm::add_interface_forces(m, load_nodes_, load_fx_, load_fy_);
-  if (!stiffness_nodes_.empty()) {
-    fdm::set_interface_stiffness(m, stiffness_nodes_, stiffness_values_);
-    stiffness_nodes_.clear();
+  // The reply to cycle - 1 (serial) or cycle - 2 (concurrent); none yet in the first cycle(s).
+  if (cycle > exchange_lag_) {
+    const auto& loads = loads_[(cycle - exchange_lag_) % 2];
+    if (loads.valid && loads.cycle == cycle - exchange_lag_) {
+      fdm::add_interface_forces(m, load_nodes_, loads.fx, loads.fy);
+      if (!loads.stiffness_nodes.empty()) fdm::set_interface_stiffness(m, loads.stiffness_nodes, loads.stiffness_values);
+    }
   }
   fdm::step_coupled(m, dt_);
   ++cycles_;
@@ -199,79 +211,96 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
   }
   time_ += dt_;
   settlement_ += v * dt_;
+  measure_clay(cycle);
   if (nodes_.empty()) record(cycle);  // no reply will come
   return true;
 }
 
 void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
-  // Split each clay segment's load to its two nodes (force and moment kept: segment_load.hpp).
+  // Split each clay segment's load to its two nodes (force and moment kept: segment_load.hpp), on the
+  // present geometry: in concurrent mode that is already the start of the cycle the loads act in.
   const auto& m = cell_.model;
-  std::fill(load_fx_.begin(), load_fx_.end(), 0.0);
-  std::fill(load_fy_.begin(), load_fy_.end(), 0.0);
+  const std::uint64_t cycle = cycle_offset_ + f.cycle;
+  auto& loads = loads_[cycle % 2];
+  auto& fx = loads.fx;
+  auto& fy = loads.fy;
+  std::fill(fx.begin(), fx.end(), 0.0);
+  std::fill(fy.begin(), fy.end(), 0.0);
   segment_fx_ = segment_fy_ = 0.0;
   for (auto j : grid_segments_) {
     const auto a = definition_.segment_a[j], b = definition_.segment_b[j];
     const auto ga = nodes_[a].grid_node, gb = nodes_[b].grid_node;
     const auto pair = fdm::split_segment_load(m.nodes.x[ga], m.nodes.y[ga], m.nodes.x[gb], m.nodes.y[gb], f.fx[j],
                                               f.fy[j], f.moment[j]);
-    load_fx_[a] += pair.ax;
-    load_fy_[a] += pair.ay;
-    load_fx_[b] += pair.bx;
-    load_fy_[b] += pair.by;
+    fx[a] += pair.ax;
+    fy[a] += pair.ay;
+    fx[b] += pair.bx;
+    fy[b] += pair.by;
     segment_fx_ += f.fx[j];
     segment_fy_ += f.fy[j];
   }
   // The coupling forces are per metre out of plane in the FDM; the DEM's loads are over its thickness t.
   const double per_metre = 1.0 / definition_.thickness;
   applied_fx_ = applied_fy_ = 0.0;
-  for (std::size_t i = 0; i < load_fx_.size(); ++i) {
-    load_fx_[i] *= per_metre;
-    load_fy_[i] *= per_metre;
-    applied_fx_ += load_fx_[i];
-    applied_fy_ += load_fy_[i];
+  for (std::size_t i = 0; i < fx.size(); ++i) {
+    fx[i] *= per_metre;
+    fy[i] *= per_metre;
+    applied_fx_ += fx[i];
+    applied_fy_ += fy[i];
   }
   applied_fx_ *= definition_.thickness;
   applied_fy_ *= definition_.thickness;
-  have_loads_ = true;
+  loads.valid = true;
+  loads.cycle = cycle;
+  loads.stiffness_nodes.clear();
+  loads.stiffness_values.clear();
   if (f.has_stiffness) {
-    stiffness_nodes_.clear();
-    stiffness_values_.clear();
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       if (nodes_[i].grid_node < 0) continue;
-      stiffness_nodes_.push_back(nodes_[i].grid_node);
-      stiffness_values_.push_back(scene_.coupling.stiffness_factor * f.node_stiffness[i] * per_metre);
+      loads.stiffness_nodes.push_back(nodes_[i].grid_node);
+      loads.stiffness_values.push_back(scene_.coupling.stiffness_factor * f.node_stiffness[i] * per_metre);
     }
   }
   column_load_ = f.fy[plate_segment_];
   dem_summary_ = f.summary;
-  record(cycle_offset_ + f.cycle);
+  record(cycle);
 }
 
-void CoupledFdmSide::record(std::uint64_t cycle) {
+void CoupledFdmSide::measure_clay(std::uint64_t cycle) {
   const auto& m = cell_.model;
   const double t = scene_.cell.thickness;
-  const double B = scene_.cell.plane_strain.cell_half_width;
-  const double b = scene_.cell.plane_strain.column_half_width;
-  UnitCellHistoryRow r;
+  auto& part = clay_rows_[cycle % 2];
+  UnitCellHistoryRow& r = part.row;
+  r = UnitCellHistoryRow{};
   r.cycle = static_cast<double>(cycle);
   r.time = time_;
   r.settlement = settlement_;
   r.load_clay = fdm::footing_reaction(m, cell_.mesh.top_nodes) * t;
-  r.load_column = column_load_;
-  r.stress_clay = r.load_clay / ((B - b) * t);
-  r.stress_column = b > 0.0 ? r.load_column / (b * t) : std::numeric_limits<double>::quiet_NaN();
-  r.stress_total = (r.load_clay + r.load_column) / (B * t);
-  const bool sample = cycle % static_cast<std::uint64_t>(scene_.coupling.history_interval) == 0 || cycle <= 1 ||
-                      (settlement_ >= scene_.loading.target_settlement - 1e-15 &&
-                       held_cycles_ >= scene_.loading.hold_cycles);
-  if (sample) {
+  part.sample = cycle % static_cast<std::uint64_t>(scene_.coupling.history_interval) == 0 || cycle <= 1 ||
+                (settlement_ >= scene_.loading.target_settlement - 1e-15 && held_cycles_ >= scene_.loading.hold_cycles);
+  // The unbalanced force ratio costs a pass over the grid: only on the rows written.
+  if (part.sample) {
     r.unbalanced_force_ratio = fdm::unbalanced_force_ratio(m);
     r.mean_unbalanced_force_ratio = fdm::unbalanced_force_ratio(m, fdm::RatioKind::mean);
     if (loading_) {
       max_ratio_loading_ = std::max(max_ratio_loading_, r.unbalanced_force_ratio);
       max_mean_ratio_loading_ = std::max(max_mean_ratio_loading_, r.mean_unbalanced_force_ratio);
     }
-  } else {
+  }
+}
+
+void CoupledFdmSide::record(std::uint64_t cycle) {
+  const double t = scene_.cell.thickness;
+  const double B = scene_.cell.plane_strain.cell_half_width;
+  const double b = scene_.cell.plane_strain.column_half_width;
+  const auto& part = clay_rows_[cycle % 2];
+  const bool sample = part.sample;
+  UnitCellHistoryRow r = part.row;
+  r.load_column = column_load_;
+  r.stress_clay = r.load_clay / ((B - b) * t);
+  r.stress_column = b > 0.0 ? r.load_column / (b * t) : std::numeric_limits<double>::quiet_NaN();
+  r.stress_total = (r.load_clay + r.load_column) / (B * t);
+  if (!sample) {
     r.unbalanced_force_ratio = last_row_.unbalanced_force_ratio;
     r.mean_unbalanced_force_ratio = last_row_.mean_unbalanced_force_ratio;
   }
@@ -295,7 +324,7 @@ void CoupledFdmSide::maybe_progress(std::uint64_t cycle, bool force) {
   std::printf(
       "{\"event\": \"progress\", \"cycle\": %llu, \"settlement\": %.9g, \"target\": %.9g, \"stress_total\": %.9g, "
       "\"loading\": %s}\n",
-      static_cast<unsigned long long>(cycle), settlement_, scene_.loading.target_settlement, last_row_.stress_total,
+      static_cast<unsigned long long>(cycle), last_row_.settlement, scene_.loading.target_settlement, last_row_.stress_total,
       loading_ ? "true" : "false");
   std::fflush(stdout);
 }
@@ -354,6 +383,9 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
   s.max_unbalanced_force_ratio_loading = max_ratio_loading_;
   s.max_mean_unbalanced_force_ratio_loading = max_mean_ratio_loading_;
   s.completion = completion;
+  s.coupling_mode = exchange_lag_ == 2 ? "concurrent" : "serial";
+  s.bytes_sent = traffic_.bytes_sent;
+  s.bytes_received = traffic_.bytes_received;
   return s;
 }
 
@@ -485,11 +517,9 @@ void CoupledFdmSide::save_state(std::ostream& o) const {
   put(o, settlement_);
   put<std::uint8_t>(o, loading_ ? 1 : 0);
   put(o, held_cycles_);
-  put<std::uint8_t>(o, have_loads_ ? 1 : 0);
-  put_vector(o, load_fx_);
-  put_vector(o, load_fy_);
-  put_vector(o, stiffness_nodes_);
-  put_vector(o, stiffness_values_);
+  // The reply to the checkpoint's cycle; in concurrent mode also the one before (appended at the end).
+  const std::uint64_t cycle = cycle_offset_ + cycles_;
+  save_loads(o, loads_[cycle % 2]);
   put(o, dem_summary_);
   put(o, column_load_);
   put(o, segment_fx_);
@@ -506,6 +536,28 @@ void CoupledFdmSide::save_state(std::ostream& o) const {
     put(o, p.x);
     put(o, p.y);
   }
+  if (exchange_lag_ == 2) save_loads(o, loads_[(cycle + 1) % 2]);
+}
+
+void CoupledFdmSide::save_loads(std::ostream& o, const InterfaceLoads& l) const {
+  put<std::uint8_t>(o, l.valid ? 1 : 0);
+  put_vector(o, l.fx);
+  put_vector(o, l.fy);
+  put_vector(o, l.stiffness_nodes);
+  put_vector(o, l.stiffness_values);
+}
+
+void CoupledFdmSide::load_loads(std::istream& i, InterfaceLoads& l, std::uint64_t cycle) {
+  const std::uint64_t limit = static_cast<std::uint64_t>(cell_.model.grid.node_count()) + 16;
+  l.valid = get<std::uint8_t>(i) != 0;
+  l.cycle = cycle;
+  get_vector(i, l.fx, limit);
+  get_vector(i, l.fy, limit);
+  get_vector(i, l.stiffness_nodes, limit);
+  get_vector(i, l.stiffness_values, limit);
+  if (l.fx.size() != load_nodes_.size() || l.fy.size() != load_nodes_.size()) {
+    throw std::runtime_error("coupled FDM checkpoint belongs to another interface (node counts differ)");
+  }
 }
 
 void CoupledFdmSide::load_state(std::istream& i) {
@@ -514,7 +566,6 @@ void CoupledFdmSide::load_state(std::istream& i) {
   if (!i || !std::equal(magic, magic + sizeof(magic), kStateMagic)) {
     throw std::runtime_error("not a coupled FDM checkpoint (bad magic)");
   }
-  const std::uint64_t limit = static_cast<std::uint64_t>(cell_.model.grid.node_count()) + 16;
   cycle_offset_ = get<std::uint64_t>(i);
   cycles_ = 0;
   dt_ = get<double>(i);
@@ -523,11 +574,7 @@ void CoupledFdmSide::load_state(std::istream& i) {
   settlement_ = get<double>(i);
   loading_ = get<std::uint8_t>(i) != 0;
   held_cycles_ = get<std::int64_t>(i);
-  have_loads_ = get<std::uint8_t>(i) != 0;
-  get_vector(i, load_fx_, limit);
-  get_vector(i, load_fy_, limit);
-  get_vector(i, stiffness_nodes_, limit);
-  get_vector(i, stiffness_values_, limit);
+  load_loads(i, loads_[cycle_offset_ % 2], cycle_offset_);
   dem_summary_ = get<protocol::DemSummary>(i);
   column_load_ = get<double>(i);
   segment_fx_ = get<double>(i);
@@ -540,12 +587,22 @@ void CoupledFdmSide::load_state(std::istream& i) {
   max_mean_ratio_loading_ = get<double>(i);
   last_row_ = get<UnitCellHistoryRow>(i);
   const auto n = get<std::uint64_t>(i);
-  if (n != nodes_.size() || load_fx_.size() != load_nodes_.size()) {
+  if (n != nodes_.size()) {
     throw std::runtime_error("coupled FDM checkpoint belongs to another interface (node counts differ)");
   }
   for (auto& p : nodes_) {
     p.x = get<double>(i);
     p.y = get<double>(i);
+  }
+  // Written by a concurrent run: the reply before the checkpoint's cycle, which acts in the cycle after it.
+  if (scene_.coupling.mode == CouplingMode::concurrent) {
+    if (cycle_offset_ == 0) throw std::runtime_error("coupled FDM checkpoint of cycle 0 cannot be resumed");
+    load_loads(i, loads_[(cycle_offset_ - 1) % 2], cycle_offset_ - 1);
+  }
+  if (i.peek() != std::char_traits<char>::eof()) {
+    throw std::runtime_error(fmt::format("coupled FDM checkpoint has data past its end: was it written in another "
+                                         "coupling.mode than this run's (\"{}\")?",
+                                         scene_.coupling.mode == CouplingMode::concurrent ? "concurrent" : "serial"));
   }
 }
 

@@ -101,13 +101,21 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       "  \"max_unbalanced_force_ratio_loading\": {},\n"
       "  \"max_mean_unbalanced_force_ratio_loading\": {},\n"
       "  \"completion\": \"{}\",\n"
+      "  \"coupling_mode\": \"{}\",\n"
+      "  \"bytes_sent\": {},\n"
+      "  \"bytes_received\": {},\n"
+      "  \"bytes_sent_per_cycle\": {},\n"
+      "  \"bytes_received_per_cycle\": {},\n"
       "  \"code_version\": \"{}\"\n"
       "}}\n",
       json_number(s.final_settlement), json_number(s.stress_total), json_number(s.stress_column),
       json_number(s.stress_clay), json_number(s.stress_concentration_ratio), json_number(s.max_bulging),
       json_number(s.depth_of_max_bulging), json_number(s.bulging_depth), s.cycles, json_number(s.wall_time),
       json_number(s.max_unbalanced_force_ratio_loading), json_number(s.max_mean_unbalanced_force_ratio_loading),
-      s.completion, code_version());
+      s.completion, s.coupling_mode, s.bytes_sent, s.bytes_received,
+      json_number(s.cycles > 0 ? static_cast<double>(s.bytes_sent) / static_cast<double>(s.cycles) : 0.0),
+      json_number(s.cycles > 0 ? static_cast<double>(s.bytes_received) / static_cast<double>(s.cycles) : 0.0),
+      code_version());
   const auto path = std::filesystem::path(out_dir_) / "summary.json";
   const auto tmp = std::filesystem::path(out_dir_) / "summary.json.tmp";
   {

@@ -97,6 +97,8 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
   s.loading.hold_cycles = loading.integer("hold_cycles", 0, IntegerRange::closed(0, 100'000'000));
 
   if (const auto c = root.optional_table("coupling")) {
+    s.coupling.mode =
+        c->string("mode", "serial", {"serial", "concurrent"}) == "concurrent" ? CouplingMode::concurrent : CouplingMode::serial;
     s.coupling.time_step = c->real("time_step", 0.0, RealRange::non_negative());
     s.coupling.time_step_safety = c->real("time_step_safety", 0.8, RealRange::open_closed(0.0, 1.0));
     s.coupling.max_time_step = c->real("max_time_step", 1.0e-4, RealRange::positive());

@@ -24,6 +24,15 @@ class PeerReportedError : public ProtocolError {
   ErrorCode peer_code_;
 };
 
+// Bytes and frames one channel moved, headers included (what the transport carried, not counting the
+// transport's own framing such as TCP/IP headers).
+struct ChannelTraffic {
+  std::uint64_t bytes_sent = 0;
+  std::uint64_t bytes_received = 0;
+  std::uint64_t frames_sent = 0;
+  std::uint64_t frames_received = 0;
+};
+
 // One side of a session over any transport: frame sequence numbers in both directions, the negotiated
 // version, the I/O timeout, the reception rules of SPEC.md section 3 (checksum, sequence, version,
 // optional unknown types skipped, unknown required types refused, ERROR frames raised as
@@ -38,6 +47,8 @@ class Channel {
     encode_frame(message, FrameMeta{version_, send_sequence_, 0}, send_buffer_);
     ++send_sequence_;
     transport_->send_frame(send_buffer_);
+    traffic_.bytes_sent += send_buffer_.size();
+    ++traffic_.frames_sent;
   }
 
   // Sends raw bytes as they are (the conformance kit's broken frames). Counts as one frame.
@@ -64,6 +75,8 @@ class Channel {
   std::uint32_t next_receive_sequence() const { return receive_sequence_; }
   std::uint32_t next_send_sequence() const { return send_sequence_; }
   std::chrono::milliseconds io_timeout() const { return io_timeout_; }
+  // Everything sent and received so far (frames skipped as optional-unknown included).
+  const ChannelTraffic& traffic() const { return traffic_; }
   Transport& transport() { return *transport_; }
   std::string describe() const { return transport_->describe(); }
   void close();
@@ -77,6 +90,7 @@ class Channel {
   bool negotiated_ = false;
   std::uint32_t send_sequence_ = 0;
   std::uint32_t receive_sequence_ = 0;
+  ChannelTraffic traffic_;
   std::vector<std::byte> send_buffer_;
   std::vector<std::byte> receive_buffer_;
   FrameView current_;

@@ -14,16 +14,23 @@ class FdmSessionHandler {
  public:
   virtual ~FdmSessionHandler() = default;
   virtual std::uint64_t offered_capabilities() const = 0;
+  // Offered capabilities this side cannot run without: the session ends with ERROR unsupported_version when
+  // WELCOME does not accept one of them (SPEC.md section 4).
+  virtual std::uint64_t required_capabilities() const { return 0; }
   virtual std::uint64_t scenario_hash() const { return 0; }
   // The interface, sent once after the handshake.
   virtual InterfaceDefinition interface_definition() = 0;
   // The DEM side's answer to it (its critical time step, particle count).
   virtual void on_interface_ack(const InterfaceAck& ack, std::uint64_t accepted) = 0;
-  // Advance the continuum by cycle `cycle` (using the loads received so far) and fill the velocities to
-  // send. Returns false when the run is complete (nothing is sent then, the session shuts down).
+  // Advance the continuum by cycle `cycle` and fill the velocities to send. Returns false when the run is
+  // complete (nothing is sent then, the session shuts down). Serial exchange: the loads of cycle - 1 have
+  // been given to apply_loads. With `concurrent_exchange` accepted the reply to cycle - 1 may still be on its
+  // way (the DEM side computes that cycle meanwhile): the handler must then use the loads of cycle - 2.
   virtual bool prepare_cycle(std::uint64_t cycle, CycleVelocities& out) = 0;
   // The DEM side's reply to cycle `forces.cycle` (validated for counts and order already).
   virtual void apply_loads(const CycleForces& forces) = 0;
+  // What the session's channel carried, given once just before finish() on an orderly end.
+  virtual void on_traffic(const ChannelTraffic& traffic) { (void)traffic; }
   // Between cycles: a checkpoint or snapshot to request now, if any.
   virtual std::optional<std::string> checkpoint_due(std::uint64_t cycle) { (void)cycle; return std::nullopt; }
   virtual std::optional<std::string> snapshot_due(std::uint64_t cycle) { (void)cycle; return std::nullopt; }
@@ -44,6 +51,7 @@ struct FdmSessionOptions {
 struct FdmSessionResult {
   std::uint64_t cycles = 0;
   ShutdownReason reason = ShutdownReason::kComplete;
+  bool concurrent = false;  // concurrent_exchange was accepted and used
 };
 
 // Runs the FDM side of one session to its end. Throws ProtocolError on a violation by the peer, after

@@ -22,6 +22,12 @@ namespace demfdm::fdm_coupled {
 //                force and moment are kept) -> step the clay (large strain, step imposed from the DEM's
 //                critical step) -> send the interface node velocities (and periodically positions)
 //   DEM cycle n: move the walls by v dt -> cycle the particles -> return each wall segment's load
+// With coupling.mode = "concurrent" (SPEC.md capability concurrent_exchange) the FDM computes cycle n+1 while
+// the DEM computes cycle n, so FDM cycle n applies the loads of DEM cycle n-2: two cycles old instead of one.
+// The interface then answers a wall displacement a cycle later, a lagged spring whose growth factor per cycle
+// the node-stiffness mass scaling (stiffness_factor) has to keep below the local damping's reach; a run is
+// stable with the same settings where the measured study (README) says so. The loads of the last two replies
+// are kept per cycle (loads_), so a checkpoint, which waits for the outstanding reply, changes nothing.
 // The footing is rigid and smooth and covers the whole cell: over the clay it is a prescribed velocity of the
 // top nodes; over the column it is the DEM's loading-plate wall, moved with the same velocity. The total
 // footing load is the clay's reaction plus the column's (the plate segment's load).
@@ -36,11 +42,13 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   ~CoupledFdmSide() override;
 
   std::uint64_t offered_capabilities() const override;
+  std::uint64_t required_capabilities() const override;
   std::uint64_t scenario_hash() const override { return scene_.text_hash; }
   protocol::InterfaceDefinition interface_definition() override;
   void on_interface_ack(const protocol::InterfaceAck& ack, std::uint64_t accepted) override;
   bool prepare_cycle(std::uint64_t cycle, protocol::CycleVelocities& out) override;
   void apply_loads(const protocol::CycleForces& forces) override;
+  void on_traffic(const protocol::ChannelTraffic& traffic) override { traffic_ = traffic; }
   std::optional<std::string> snapshot_due(std::uint64_t cycle) override;
   // Every coupling.checkpoint_interval cycles: the DEM side writes its checkpoint, then (on its ACK) this side
   // writes its own and out_dir/checkpoint.toml naming the pair, replaced atomically, so a crash at any moment
@@ -66,6 +74,9 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
     bool on_plate = false;
   };
   void build_interface();
+  // The clay's part of the history row of `cycle`, taken right after its step; record() completes it with
+  // the DEM's reply to that cycle (which in concurrent mode arrives after the next cycle's step).
+  void measure_clay(std::uint64_t cycle);
   void record(std::uint64_t cycle);
   void maybe_progress(std::uint64_t cycle, bool force);
   UnitCellSummary summarize(const std::string& completion) const;
@@ -90,12 +101,26 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   double settlement_ = 0.0;
   bool loading_ = false;
   std::int64_t held_cycles_ = 0;
-  // Loads of the last DEM reply, applied in the next cycle.
+  // Nodal loads (and node stiffness) of a DEM reply, applied exchange_lag_ cycles after the cycle it answers.
+  struct InterfaceLoads {
+    bool valid = false;
+    std::uint64_t cycle = 0;  // the cycle (from the start of the run) the reply answered
+    std::vector<double> fx, fy;
+    std::vector<std::int32_t> stiffness_nodes;
+    std::vector<double> stiffness_values;
+  };
+  void save_loads(std::ostream& out, const InterfaceLoads& loads) const;
+  void load_loads(std::istream& in, InterfaceLoads& loads, std::uint64_t cycle);
   std::vector<std::int32_t> load_nodes_;
-  std::vector<double> load_fx_, load_fy_;
-  bool have_loads_ = false;
-  std::vector<std::int32_t> stiffness_nodes_;
-  std::vector<double> stiffness_values_;
+  InterfaceLoads loads_[2];       // the last two replies, at index cycle % 2
+  std::uint64_t exchange_lag_ = 1;  // 1 serial, 2 concurrent (set from the handshake)
+  // Clay part of the history rows of the last two cycles, at index cycle % 2.
+  struct ClayPart {
+    UnitCellHistoryRow row;
+    bool sample = false;  // a row written to the history (not only kept as last_row_)
+  };
+  ClayPart clay_rows_[2];
+  protocol::ChannelTraffic traffic_;
   protocol::DemSummary dem_summary_;
   double column_load_ = 0.0;
   double segment_fx_ = 0.0, segment_fy_ = 0.0, applied_fx_ = 0.0, applied_fy_ = 0.0;

@@ -33,6 +33,9 @@ struct UnitCellSummary {
   double max_unbalanced_force_ratio_loading = 0;  // largest FDM ratio sampled while loading (quasi-static check)
   double max_mean_unbalanced_force_ratio_loading = 0;  // the same for the mean ratio
   std::string completion;                 // "complete" or "interrupted"
+  std::string coupling_mode;              // "serial" or "concurrent" (what the session used)
+  // What the protocol channel carried (frames with their headers), in total and per coupling cycle.
+  std::uint64_t bytes_sent = 0, bytes_received = 0;
 };
 
 // DIR/results.h5 (history flushed as the run goes, interface profiles at the snapshot settlements, scene

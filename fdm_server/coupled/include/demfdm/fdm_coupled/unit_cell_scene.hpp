@@ -37,7 +37,12 @@ struct LoadingSettings {
   std::int64_t hold_cycles = 0;       // cycles with the footing at rest after the target is reached
 };
 
+// How the two sides take turns (coupling.mode): serial, each cycle waits for the DEM's reply; concurrent,
+// both compute at once (Jacobi style), the loads arriving one cycle later (SPEC.md, concurrent_exchange).
+enum class CouplingMode : std::uint8_t { serial, concurrent };
+
 struct CouplingSettings {
+  CouplingMode mode = CouplingMode::serial;
   double time_step = 0.0;          // s; 0 = the DEM side's critical step times time_step_safety
   double time_step_safety = 0.8;
   double max_time_step = 1.0e-4;          // s; caps the automatic step (a DEM side may report a huge one)
