@@ -38,15 +38,41 @@ def run_cell(name, *extra, scene=SCENE, timeout=240):
     return p, out
 
 
+def concurrent_scene(text, name):
+    """The scene `text` with coupling.mode = "concurrent", written to WORK/name."""
+    assert "[coupling]\n" in text
+    path = os.path.join(WORK, name)
+    with open(path, "w") as f:
+        f.write(text.replace("[coupling]\n", '[coupling]\nmode = "concurrent"\n', 1))
+    return path
+
+
 def history(path, group="/history"):
     with h5py.File(path, "r") as f:
         return {k: f[group][k][()] for k in f[group].keys()}
 
 
 class CoupledRun(unittest.TestCase):
+    mode = "serial"  # coupling.mode of the runs
+
+    @classmethod
+    def scene(cls):
+        if cls.mode == "serial":
+            return SCENE
+        with open(SCENE) as f:
+            return concurrent_scene(f.read(), "concurrent_cell.toml")
+
+    @classmethod
+    def run_mode(cls, name, *extra):
+        return run_cell(name if cls.mode == "serial" else f"{cls.mode}_{name}", *extra, scene=cls.scene())
+
     @classmethod
     def setUpClass(cls):
-        cls.proc, cls.out = run_cell("tcp", "--transport", "tcp")
+        cls.proc, cls.out = cls.run_mode("tcp", "--transport", "tcp")
+
+    def test_mode_used(self):
+        with open(os.path.join(self.out, "summary.json")) as f:
+            self.assertEqual(json.load(f)["coupling_mode"], self.mode)
 
     def test_run_succeeds(self):
         self.assertEqual(self.proc.returncode, 0, self.proc.stderr[-3000:])
@@ -112,16 +138,80 @@ class CoupledRun(unittest.TestCase):
             L = f["/geometry"].attrs["column_length"]
         self.assertLess(s["depth_of_max_bulging_m"], 0.5 * L, "bulging largest in the upper half of the column")
 
+    def test_bytes_per_cycle(self):
+        # The traffic both sides count equals the frame sizes of SPEC.md section 5 for this interface: the
+        # column side's nodes plus the plate's two and the base corner (end-bearing), segments between them.
+        # Velocities every cycle, positions on cycle 1 and every coupling.position_interval (100) cycles; loads
+        # with node stiffness (coupling.use_node_stiffness) every cycle.
+        with open(os.path.join(self.out, "summary.json")) as f:
+            s = json.load(f)
+        with h5py.File(os.path.join(self.out, "results.h5"), "r") as f:
+            side = len(f["/interface/000000/x"])
+        nodes, segments, cycles = side + 3, side + 2, s["cycles"]
+        velocities = 32 + 24 + 16 * nodes
+        forces = 32 + 8 + 24 * segments + 4 + 8 * nodes + 48
+        position_frames = 1 + cycles // 100
+        definition = 32 + 24 + 4 + 20 * nodes + 4 + 8 * segments
+        others = s["bytes_sent"] - cycles * velocities - position_frames * 16 * nodes - definition
+        self.assertGreaterEqual(others, 0)
+        self.assertLess(others, 500)  # HELLO (token, software name), the snapshot requests, SHUTDOWN
+        replies = s["bytes_received"] - cycles * forces
+        self.assertGreaterEqual(replies, 0)
+        self.assertLess(replies, 300)  # WELCOME, INTERFACE_ACK, SHUTDOWN_ACK
+        self.assertAlmostEqual(s["bytes_sent_per_cycle"], s["bytes_sent"] / cycles, places=6)
+        self.assertAlmostEqual(s["bytes_received_per_cycle"], s["bytes_received"] / cycles, places=6)
+        # The DEM side counts the same bytes the other way round.
+        with open(os.path.join(self.out, "dem.log")) as f:
+            line = [l for l in f if l.startswith("dem side:")][-1].split()
+        self.assertEqual(int(line[2]), cycles)
+        self.assertEqual(int(line[4]), s["bytes_received"])
+        self.assertEqual(int(line[10]), s["bytes_sent"])
+
     def test_other_transports_give_the_same_history(self):
         reference = history(os.path.join(self.out, "results.h5"))
         for transport in ("unix", "mpi"):
             with self.subTest(transport=transport):
-                p, out = run_cell(transport, "--transport", transport)
+                p, out = self.run_mode(transport, "--transport", transport)
                 self.assertEqual(p.returncode, 0, p.stderr[-3000:])
                 h = history(os.path.join(out, "results.h5"))
                 self.assertEqual(sorted(h), sorted(reference))
                 for k in reference:
                     np.testing.assert_array_equal(h[k], reference[k], err_msg=f"{transport}: /history/{k}")
+
+
+class ConcurrentRun(CoupledRun):
+    """Every check of CoupledRun in concurrent mode (action = reaction, the curve, transports bit for bit),
+    and the curve against the serial one."""
+    mode = "concurrent"
+
+    def test_curve_agrees_with_serial(self):
+        # RMS difference of the load-settlement curves over the loading, relative to the serial curve's mean
+        # stress. The two-cycle lag is a perturbation of order one time step of interface motion: measured on
+        # this cell, concurrent differs from serial by about 2 %, as much as serial differs from itself with a
+        # 25 % smaller step (time_step_safety 0.6) -- the curve's own sensitivity to the step, force-chain
+        # events in a few hundred grains. The bound, 5 %, is beyond both and far below a wrong lag (the
+        # loads applied to the wrong cycle or lost: tens of per cent, or an unstable run).
+        p, serial = run_cell("concurrent_reference_serial")
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        a, b = history(os.path.join(serial, "results.h5")), history(os.path.join(self.out, "results.h5"))
+        grid = np.linspace(0.0, 0.002, 101)[1:]
+        qa = np.interp(grid, a["settlement"], a["stress_total"])
+        qb = np.interp(grid, b["settlement"], b["stress_total"])
+        rms = np.sqrt(np.mean((qb - qa) ** 2)) / np.mean(qa)
+        self.assertLess(rms, 0.05)
+        self.assertGreater(np.max(np.abs(qb - qa)), 0.0, "concurrent mode ran the serial exchange")
+
+    def test_refused_when_the_dem_side_does_not_accept_it(self):
+        p, out = run_cell("concurrent_refused", "--dem-cmd", os.path.join(BIN, "mock_dem") + " --no-concurrent",
+                          scene=self.scene())
+        self.assertEqual(p.returncode, 3, p.stderr[-3000:])
+        self.assertIn("concurrent_exchange", p.stderr)
+
+    def test_mock_dem_serves_concurrent_exchange(self):
+        p, out = run_cell("concurrent_mock", "--dem-cmd", os.path.join(BIN, "mock_dem"), scene=self.scene())
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        h = history(os.path.join(out, "results.h5"))
+        self.assertAlmostEqual(h["settlement"][-1], 0.002, places=12)
 
 
 class SwappedSide(unittest.TestCase):
@@ -187,20 +277,31 @@ class KilledServer(unittest.TestCase):
 
 class CheckpointResume(unittest.TestCase):
     def test_resume_continues_bitwise(self):
+        self.check_resume("serial")
+
+    def test_resume_continues_bitwise_concurrent(self):
+        # The checkpoint waits for the outstanding reply; the two replies in flight are saved with it.
+        self.check_resume("concurrent")
+
+    def check_resume(self, mode):
         # A run with checkpoints; then the same directory rewound to an earlier checkpoint pair and resumed:
         # the resumed histories equal the uninterrupted ones bit for bit.
         with open(SCENE) as f:
             text = f.read()
         text = text.replace("[coupling]\nhistory_interval = 1", "[coupling]\nhistory_interval = 1\ncheckpoint_interval = 1500")
         self.assertIn("checkpoint_interval", text)
-        scene = os.path.join(WORK, "checkpointed_cell.toml")
+        scene = os.path.join(WORK, f"checkpointed_cell_{mode}.toml")
         with open(scene, "w") as f:
             f.write(text)
-        p, a = run_cell("ckpt_a", scene=scene)
+        if mode == "concurrent":
+            scene = concurrent_scene(text, f"checkpointed_cell_{mode}.toml")
+        p, a = run_cell(f"ckpt_a_{mode}", scene=scene)
         self.assertEqual(p.returncode, 0, p.stderr[-3000:])
         names = sorted(n for n in os.listdir(a) if n.startswith("fdm_checkpoint_"))
         self.assertEqual(len(names), 2, names)  # the last two pairs are kept
-        b = os.path.join(WORK, "ckpt_b")
+        with open(os.path.join(a, "summary.json")) as f:
+            self.assertEqual(json.load(f)["coupling_mode"], mode)
+        b = os.path.join(WORK, f"ckpt_b_{mode}")
         shutil.rmtree(b, ignore_errors=True)
         shutil.copytree(a, b)
         earlier = names[0]
