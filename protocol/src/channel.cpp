@@ -25,7 +25,9 @@ void Channel::require_type(const FrameView& f, MessageType type) {
 
 const FrameView& Channel::receive() {
   for (;;) {
+    const auto waiting = std::chrono::steady_clock::now();
     transport_->receive_frame(receive_buffer_, io_timeout_);
+    traffic_.receive_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - waiting).count();
     traffic_.bytes_received += receive_buffer_.size();
     ++traffic_.frames_received;
     current_ = open_frame(receive_buffer_);
@@ -66,6 +68,12 @@ void Channel::try_send_error(ErrorCode code, std::uint64_t cycle, const std::str
 }
 
 void Channel::close() { transport_->close(); }
+
+ChannelTraffic operator-(const ChannelTraffic& later, const ChannelTraffic& earlier) {
+  return {later.bytes_sent - earlier.bytes_sent, later.bytes_received - earlier.bytes_received,
+          later.frames_sent - earlier.frames_sent, later.frames_received - earlier.frames_received,
+          later.receive_seconds - earlier.receive_seconds};
+}
 
 void mark_negotiated(Channel& channel, Version v) {
   channel.version_ = v;

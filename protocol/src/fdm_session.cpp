@@ -79,6 +79,7 @@ FdmSessionResult drive_fdm_session(Channel& channel, FdmSessionHandler& handler,
   }
   handler.on_interface_ack(ack, accepted);
 
+  const ChannelTraffic before_cycles = channel.traffic();
   CycleVelocities velocities;
   CycleForces forces;
   FdmSessionResult result;
@@ -89,7 +90,7 @@ FdmSessionResult drive_fdm_session(Channel& channel, FdmSessionHandler& handler,
     ShutdownAck done;
     receive_reply(channel, done, "SHUTDOWN");
     check_cycle(done.cycle, cycle, "SHUTDOWN_ACK");
-    handler.on_traffic(channel.traffic());
+    handler.on_traffic(channel.traffic(), channel.traffic() - before_cycles);
     handler.finish(reason);
     channel.close();
     result.cycles = cycle;

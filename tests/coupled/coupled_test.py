@@ -151,15 +151,21 @@ class CoupledRun(unittest.TestCase):
         velocities = 32 + 24 + 16 * nodes
         forces = 32 + 8 + 24 * segments + 4 + 8 * nodes + 48
         position_frames = 1 + cycles // 100
+        # Per cycle: from the first cycle to the shutdown (snapshot requests and SHUTDOWN besides the cycles).
+        sent_cycling = s["bytes_sent_per_cycle"] * cycles
+        others = sent_cycling - cycles * velocities - position_frames * 16 * nodes
+        self.assertGreaterEqual(others, -1e-6 * sent_cycling)
+        self.assertLess(others, 300)
+        received_cycling = s["bytes_received_per_cycle"] * cycles
+        others = received_cycling - cycles * forces
+        self.assertGreaterEqual(others, -1e-6 * received_cycling)
+        self.assertLess(others, 100)  # SHUTDOWN_ACK
+        # In total: besides, HELLO (token, software name) and the interface definition; WELCOME, INTERFACE_ACK.
         definition = 32 + 24 + 4 + 20 * nodes + 4 + 8 * segments
-        others = s["bytes_sent"] - cycles * velocities - position_frames * 16 * nodes - definition
-        self.assertGreaterEqual(others, 0)
-        self.assertLess(others, 500)  # HELLO (token, software name), the snapshot requests, SHUTDOWN
-        replies = s["bytes_received"] - cycles * forces
-        self.assertGreaterEqual(replies, 0)
-        self.assertLess(replies, 300)  # WELCOME, INTERFACE_ACK, SHUTDOWN_ACK
-        self.assertAlmostEqual(s["bytes_sent_per_cycle"], s["bytes_sent"] / cycles, places=6)
-        self.assertAlmostEqual(s["bytes_received_per_cycle"], s["bytes_received"] / cycles, places=6)
+        self.assertGreater(s["bytes_sent"] - sent_cycling, definition)
+        self.assertLess(s["bytes_sent"] - sent_cycling, definition + 400)
+        self.assertGreater(s["bytes_received"] - received_cycling, 0)
+        self.assertLess(s["bytes_received"] - received_cycling, 300)
         # The DEM side counts the same bytes the other way round.
         with open(os.path.join(self.out, "dem.log")) as f:
             line = [l for l in f if l.startswith("dem side:")][-1].split()
@@ -187,10 +193,9 @@ class ConcurrentRun(CoupledRun):
     def test_curve_agrees_with_serial(self):
         # RMS difference of the load-settlement curves over the loading, relative to the serial curve's mean
         # stress. The two-cycle lag is a perturbation of order one time step of interface motion: measured on
-        # this cell, concurrent differs from serial by about 2 %, as much as serial differs from itself with a
-        # 25 % smaller step (time_step_safety 0.6) -- the curve's own sensitivity to the step, force-chain
-        # events in a few hundred grains. The bound, 5 %, is beyond both and far below a wrong lag (the
-        # loads applied to the wrong cycle or lost: tens of per cent, or an unstable run).
+        # this cell, concurrent differs from serial by 2.0 % RMS, less than serial differs from itself with a
+        # 25 % smaller step (time_step_safety 0.6: 3.4 %) -- the curve's own sensitivity to the step,
+        # force-chain events in a few hundred grains. The bound, 5 %, leaves room for both.
         p, serial = run_cell("concurrent_reference_serial")
         self.assertEqual(p.returncode, 0, p.stderr[-3000:])
         a, b = history(os.path.join(serial, "results.h5")), history(os.path.join(self.out, "results.h5"))

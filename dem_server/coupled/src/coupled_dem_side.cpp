@@ -356,11 +356,14 @@ int serve_coupled(const protocol::ServerOptions& options) {
     const std::uint64_t cycles = protocol::serve_dem_session(channel, side, policy);
     // This side writes no summary: its traffic goes to its log (dem.log in a run directory).
     const auto& t = channel.traffic();
-    std::fprintf(stderr, "dem side: %llu cycles, %llu bytes sent (%.1f per cycle), %llu bytes received (%.1f per cycle)\n",
+    std::fprintf(stderr,
+                 "dem side: %llu cycles, %llu bytes sent (%.1f per cycle), %llu bytes received (%.1f per cycle), "
+                 "%.3f s waiting for the fdm side\n",
                  static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(t.bytes_sent),
                  cycles > 0 ? static_cast<double>(t.bytes_sent) / static_cast<double>(cycles) : 0.0,
                  static_cast<unsigned long long>(t.bytes_received),
-                 cycles > 0 ? static_cast<double>(t.bytes_received) / static_cast<double>(cycles) : 0.0);
+                 cycles > 0 ? static_cast<double>(t.bytes_received) / static_cast<double>(cycles) : 0.0,
+                 t.receive_seconds);
   });
   try {
     side.finish(protocol::ShutdownReason::kFailureElsewhere);

@@ -386,6 +386,11 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
   s.coupling_mode = exchange_lag_ == 2 ? "concurrent" : "serial";
   s.bytes_sent = traffic_.bytes_sent;
   s.bytes_received = traffic_.bytes_received;
+  if (cycles_ > 0) {
+    s.bytes_sent_per_cycle = static_cast<double>(cycle_traffic_.bytes_sent) / static_cast<double>(cycles_);
+    s.bytes_received_per_cycle = static_cast<double>(cycle_traffic_.bytes_received) / static_cast<double>(cycles_);
+  }
+  s.receive_wait_time = cycle_traffic_.receive_seconds;
   return s;
 }
 

@@ -106,6 +106,7 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       "  \"bytes_received\": {},\n"
       "  \"bytes_sent_per_cycle\": {},\n"
       "  \"bytes_received_per_cycle\": {},\n"
+      "  \"receive_wait_time_s\": {},\n"
       "  \"code_version\": \"{}\"\n"
       "}}\n",
       json_number(s.final_settlement), json_number(s.stress_total), json_number(s.stress_column),
@@ -113,8 +114,7 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       json_number(s.depth_of_max_bulging), json_number(s.bulging_depth), s.cycles, json_number(s.wall_time),
       json_number(s.max_unbalanced_force_ratio_loading), json_number(s.max_mean_unbalanced_force_ratio_loading),
       s.completion, s.coupling_mode, s.bytes_sent, s.bytes_received,
-      json_number(s.cycles > 0 ? static_cast<double>(s.bytes_sent) / static_cast<double>(s.cycles) : 0.0),
-      json_number(s.cycles > 0 ? static_cast<double>(s.bytes_received) / static_cast<double>(s.cycles) : 0.0),
+      json_number(s.bytes_sent_per_cycle), json_number(s.bytes_received_per_cycle), json_number(s.receive_wait_time),
       code_version());
   const auto path = std::filesystem::path(out_dir_) / "summary.json";
   const auto tmp = std::filesystem::path(out_dir_) / "summary.json.tmp";

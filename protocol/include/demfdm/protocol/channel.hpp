@@ -31,7 +31,12 @@ struct ChannelTraffic {
   std::uint64_t bytes_received = 0;
   std::uint64_t frames_sent = 0;
   std::uint64_t frames_received = 0;
+  // Wall time spent in receive(): waiting for the peer and reading its frames. Against the session's
+  // duration it says how long this side idled (in a coupled run: the other side's compute plus latency).
+  double receive_seconds = 0.0;
 };
+// What moved between two readings of one channel's counters.
+ChannelTraffic operator-(const ChannelTraffic& later, const ChannelTraffic& earlier);
 
 // One side of a session over any transport: frame sequence numbers in both directions, the negotiated
 // version, the I/O timeout, the reception rules of SPEC.md section 3 (checksum, sequence, version,

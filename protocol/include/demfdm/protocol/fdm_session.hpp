@@ -29,8 +29,12 @@ class FdmSessionHandler {
   virtual bool prepare_cycle(std::uint64_t cycle, CycleVelocities& out) = 0;
   // The DEM side's reply to cycle `forces.cycle` (validated for counts and order already).
   virtual void apply_loads(const CycleForces& forces) = 0;
-  // What the session's channel carried, given once just before finish() on an orderly end.
-  virtual void on_traffic(const ChannelTraffic& traffic) { (void)traffic; }
+  // What the session's channel carried, given once just before finish() on an orderly end: in all, and
+  // from the first CYCLE_VELOCITIES on (the cycles, their checkpoints and snapshots, the shutdown).
+  virtual void on_traffic(const ChannelTraffic& total, const ChannelTraffic& cycling) {
+    (void)total;
+    (void)cycling;
+  }
   // Between cycles: a checkpoint or snapshot to request now, if any.
   virtual std::optional<std::string> checkpoint_due(std::uint64_t cycle) { (void)cycle; return std::nullopt; }
   virtual std::optional<std::string> snapshot_due(std::uint64_t cycle) { (void)cycle; return std::nullopt; }

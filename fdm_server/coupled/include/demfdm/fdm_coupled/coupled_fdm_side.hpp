@@ -48,7 +48,10 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   void on_interface_ack(const protocol::InterfaceAck& ack, std::uint64_t accepted) override;
   bool prepare_cycle(std::uint64_t cycle, protocol::CycleVelocities& out) override;
   void apply_loads(const protocol::CycleForces& forces) override;
-  void on_traffic(const protocol::ChannelTraffic& traffic) override { traffic_ = traffic; }
+  void on_traffic(const protocol::ChannelTraffic& total, const protocol::ChannelTraffic& cycling) override {
+    traffic_ = total;
+    cycle_traffic_ = cycling;
+  }
   std::optional<std::string> snapshot_due(std::uint64_t cycle) override;
   // Every coupling.checkpoint_interval cycles: the DEM side writes its checkpoint, then (on its ACK) this side
   // writes its own and out_dir/checkpoint.toml naming the pair, replaced atomically, so a crash at any moment
@@ -120,7 +123,7 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
     bool sample = false;  // a row written to the history (not only kept as last_row_)
   };
   ClayPart clay_rows_[2];
-  protocol::ChannelTraffic traffic_;
+  protocol::ChannelTraffic traffic_, cycle_traffic_;
   protocol::DemSummary dem_summary_;
   double column_load_ = 0.0;
   double segment_fx_ = 0.0, segment_fy_ = 0.0, applied_fx_ = 0.0, applied_fy_ = 0.0;

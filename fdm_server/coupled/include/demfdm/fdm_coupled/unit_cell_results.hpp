@@ -34,8 +34,11 @@ struct UnitCellSummary {
   double max_mean_unbalanced_force_ratio_loading = 0;  // the same for the mean ratio
   std::string completion;                 // "complete" or "interrupted"
   std::string coupling_mode;              // "serial" or "concurrent" (what the session used)
-  // What the protocol channel carried (frames with their headers), in total and per coupling cycle.
+  // What the protocol channel carried (frames with their headers): in total (handshake and interface
+  // included), and per coupling cycle from the first cycle to the shutdown.
   std::uint64_t bytes_sent = 0, bytes_received = 0;
+  double bytes_sent_per_cycle = 0, bytes_received_per_cycle = 0;
+  double receive_wait_time = 0;  // s waiting for (and reading) the DEM side's frames during the cycles
 };
 
 // DIR/results.h5 (history flushed as the run goes, interface profiles at the snapshot settlements, scene
