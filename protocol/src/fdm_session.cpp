@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,6 +29,20 @@ void check_cycle(std::uint64_t got, std::uint64_t expected, const char* what) {
   if (got != expected) {
     throw ProtocolError(ErrorCode::kCycleOrder, fmt::format("{} for cycle {} (expected {})", what, got, expected), got);
   }
+}
+
+// Largest CYCLE_VELOCITIES / CYCLE_FORCES frame for which the concurrent exchange sends the next request
+// before reading the reply (both frames then in flight at once): 4 KiB is within every stream socket's
+// buffer and Open MPI's smallest eager limit (shared memory), so neither send waits for the peer's receive.
+constexpr std::size_t kPipelinedFrameLimit = 4096;
+
+// The larger of the two per-cycle frames of this interface at their largest (positions, node stiffness
+// included), by the sizes of SPEC.md sections 5.6 and 5.7.
+std::size_t concurrent_frame_bytes(const InterfaceDefinition& d) {
+  const std::size_t n = d.node_count(), s = d.segment_count();
+  const std::size_t velocities = kHeaderBytes + 24 + 32 * n;
+  const std::size_t forces = kHeaderBytes + 8 + 24 * s + 4 + 8 * n + 48;
+  return std::max(velocities, forces);
 }
 
 // Names of the capability bits in `bits`, for messages.
@@ -154,35 +169,40 @@ FdmSessionResult drive_fdm_session(Channel& channel, FdmSessionHandler& handler,
     }
   }
 
-  // Concurrent exchange (SPEC.md section 4, `concurrent_exchange`): while the DEM side computes cycle n, this
-  // side computes cycle n + 1 with the loads of cycle n - 1; then it reads the reply to n, sends n + 1 at once
-  // (so the DEM side waits as little as possible) and only then hands the reply to the handler. One request
-  // is outstanding at a time. A checkpoint, the end of the run and an interruption first wait for the
-  // outstanding reply, so they happen between cycles on both sides; the handler keeps the pending loads, so
-  // the results do not depend on where that happened.
+  // Concurrent exchange (SPEC.md sections 1.1 and 4, `concurrent_exchange`): while the DEM side computes cycle
+  // n, this side computes cycle n + 1 with the loads of cycle n - 1, then reads the reply to n and hands it to
+  // the handler (its loads act in cycle n + 2). CYCLE_VELOCITIES(n + 1) goes out as soon as it is computed,
+  // before the reply to n is read, when both frames are small enough to sit in the transport's buffers
+  // (kPipelinedFrameLimit): the DEM side then finds it waiting when it has answered n, and the two latencies of
+  // a round trip are paid once per two cycles. Larger frames wait for the reply, so that the two sides never
+  // send at the same time: a blocking send of a frame larger than the peer's buffering (an MPI rendezvous, a
+  // full socket) would wait for a receive the peer, itself sending, never posts. A checkpoint, a snapshot, the
+  // end of the run and an interruption first wait for the outstanding reply, so they happen between cycles on
+  // both sides; the handler keeps the pending loads per cycle, so a resumed run continues bitwise.
+  const bool pipelined = concurrent_frame_bytes(definition) <= kPipelinedFrameLimit;
   if (handler.interrupted()) return end_session(ShutdownReason::kInterrupted);
   if (!handler.prepare_cycle(1, velocities)) return end_session(ShutdownReason::kComplete);
   send_velocities(++cycle);
   for (;;) {
     const auto checkpoint_tag = checkpoint_due(cycle);
     const bool stop = handler.interrupted();
-    if (checkpoint_tag || stop) {
+    const auto snapshot_tag = checkpoint_tag || stop ? std::nullopt : snapshot_due(cycle);
+    if (checkpoint_tag || stop || snapshot_tag) {
       receive_forces(cycle);
       handler.apply_loads(forces);
       if (checkpoint_tag) checkpoint(cycle, *checkpoint_tag);
-      if (auto tag = snapshot_due(cycle)) channel.send(SnapshotRequest{cycle, *tag});
+      // The serial order: the checkpoint of a cycle before its snapshot.
+      const auto tag = checkpoint_tag || stop ? snapshot_due(cycle) : snapshot_tag;
+      if (tag) channel.send(SnapshotRequest{cycle, *tag});
       if (stop) return end_session(ShutdownReason::kInterrupted);
       if (!handler.prepare_cycle(cycle + 1, velocities)) return end_session(ShutdownReason::kComplete);
       send_velocities(++cycle);
       continue;
     }
-    // The snapshot of cycle n is taken on this side before cycle n + 1 is computed; the DEM side is asked for
-    // its own before it receives cycle n + 1.
-    const auto snapshot_tag = snapshot_due(cycle);
     const bool more = handler.prepare_cycle(cycle + 1, velocities);
+    if (more && pipelined) send_velocities(cycle + 1);
     receive_forces(cycle);
-    if (snapshot_tag) channel.send(SnapshotRequest{cycle, *snapshot_tag});
-    if (more) send_velocities(cycle + 1);
+    if (more && !pipelined) send_velocities(cycle + 1);
     handler.apply_loads(forces);
     if (!more) return end_session(ShutdownReason::kComplete);
     ++cycle;
