@@ -351,6 +351,10 @@ class BadScenario(unittest.TestCase):
     def test_out_of_range(self):
         self.check("range", "poisson = 0.3", "poisson = 0.7", "clay.mohr_coulomb.poisson")
 
+    def test_unknown_coupling_mode(self):
+        self.check("mode", "[coupling]\nhistory_interval = 1", '[coupling]\nmode = "parallel"\nhistory_interval = 1',
+                   "coupling.mode")
+
     def test_dem_key_out_of_range(self):
         self.check("dem_range", "friction = 0.6", "friction = -1.0", "dem.ball.friction")
 
