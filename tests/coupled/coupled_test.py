@@ -321,6 +321,18 @@ class CheckpointResume(unittest.TestCase):
             for k in ha:
                 np.testing.assert_array_equal(ha[k], hb[k], err_msg=f"{name}: /history/{k}")
         self.assertTrue(os.path.exists(os.path.join(b, "results.before_resume.h5")))
+        if mode == "concurrent":
+            # The checkpoints (and snapshots) wait for the outstanding reply; the run is the same as one without
+            # checkpoints, up to the rounding of the diagnostic sums of the nodal forces at those cycles.
+            plain = concurrent_scene(open(SCENE).read(), "concurrent_cell_plain.toml")
+            p, c = run_cell("ckpt_none_concurrent", scene=plain)
+            self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+            ha, hc = history(os.path.join(a, "results.h5")), history(os.path.join(c, "results.h5"))
+            for k in ha:
+                if k.startswith("interface_force"):
+                    np.testing.assert_allclose(ha[k], hc[k], rtol=1e-12, atol=1e-9, err_msg=k)
+                else:
+                    np.testing.assert_array_equal(ha[k], hc[k], err_msg=f"with and without checkpoints: {k}")
 
 
 class BadScenario(unittest.TestCase):

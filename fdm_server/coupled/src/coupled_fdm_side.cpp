@@ -185,8 +185,9 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
 
   // The reply to cycle - 1 (serial) or cycle - 2 (concurrent); none yet in the first cycle(s).
   if (cycle > exchange_lag_) {
-    const auto& loads = loads_[(cycle - exchange_lag_) % 2];
+    auto& loads = loads_[(cycle - exchange_lag_) % 2];
     if (loads.valid && loads.cycle == cycle - exchange_lag_) {
+      if (exchange_lag_ == 2) split_loads(loads.reply, loads);
       fdm::add_interface_forces(m, load_nodes_, loads.fx, loads.fy);
       if (!loads.stiffness_nodes.empty()) fdm::set_interface_stiffness(m, loads.stiffness_nodes, loads.stiffness_values);
     }
@@ -216,17 +217,14 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
   return true;
 }
 
-void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
-  // Split each clay segment's load to its two nodes (force and moment kept: segment_load.hpp), on the
-  // present geometry: in concurrent mode that is already the start of the cycle the loads act in.
+// Splits each clay segment's load to its two nodes (force and moment kept: segment_load.hpp) on the present
+// geometry, per metre out of plane, and takes the node stiffness.
+void CoupledFdmSide::split_loads(const protocol::CycleForces& f, InterfaceLoads& loads) const {
   const auto& m = cell_.model;
-  const std::uint64_t cycle = cycle_offset_ + f.cycle;
-  auto& loads = loads_[cycle % 2];
   auto& fx = loads.fx;
   auto& fy = loads.fy;
   std::fill(fx.begin(), fx.end(), 0.0);
   std::fill(fy.begin(), fy.end(), 0.0);
-  segment_fx_ = segment_fy_ = 0.0;
   for (auto j : grid_segments_) {
     const auto a = definition_.segment_a[j], b = definition_.segment_b[j];
     const auto ga = nodes_[a].grid_node, gb = nodes_[b].grid_node;
@@ -236,22 +234,13 @@ void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
     fy[a] += pair.ay;
     fx[b] += pair.bx;
     fy[b] += pair.by;
-    segment_fx_ += f.fx[j];
-    segment_fy_ += f.fy[j];
   }
   // The coupling forces are per metre out of plane in the FDM; the DEM's loads are over its thickness t.
   const double per_metre = 1.0 / definition_.thickness;
-  applied_fx_ = applied_fy_ = 0.0;
   for (std::size_t i = 0; i < fx.size(); ++i) {
     fx[i] *= per_metre;
     fy[i] *= per_metre;
-    applied_fx_ += fx[i];
-    applied_fy_ += fy[i];
   }
-  applied_fx_ *= definition_.thickness;
-  applied_fy_ *= definition_.thickness;
-  loads.valid = true;
-  loads.cycle = cycle;
   loads.stiffness_nodes.clear();
   loads.stiffness_values.clear();
   if (f.has_stiffness) {
@@ -261,6 +250,30 @@ void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
       loads.stiffness_values.push_back(scene_.coupling.stiffness_factor * f.node_stiffness[i] * per_metre);
     }
   }
+}
+
+void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
+  const std::uint64_t cycle = cycle_offset_ + f.cycle;
+  auto& loads = loads_[cycle % 2];
+  split_loads(f, loads);
+  loads.valid = true;
+  loads.cycle = cycle;
+  // Concurrent: the split is made again on the geometry at the start of the cycle the loads act in
+  // (prepare_cycle), so it does not matter whether the reply came before or after the next cycle's step
+  // (it comes before at a checkpoint or snapshot).
+  if (exchange_lag_ == 2) loads.reply = f;
+  segment_fx_ = segment_fy_ = 0.0;
+  for (auto j : grid_segments_) {
+    segment_fx_ += f.fx[j];
+    segment_fy_ += f.fy[j];
+  }
+  applied_fx_ = applied_fy_ = 0.0;
+  for (std::size_t i = 0; i < loads.fx.size(); ++i) {
+    applied_fx_ += loads.fx[i];
+    applied_fy_ += loads.fy[i];
+  }
+  applied_fx_ *= definition_.thickness;
+  applied_fy_ *= definition_.thickness;
   column_load_ = f.fy[plate_segment_];
   dem_summary_ = f.summary;
   record(cycle);
@@ -541,7 +554,17 @@ void CoupledFdmSide::save_state(std::ostream& o) const {
     put(o, p.x);
     put(o, p.y);
   }
-  if (exchange_lag_ == 2) save_loads(o, loads_[(cycle + 1) % 2]);
+  if (exchange_lag_ == 2) {
+    // The replies themselves: they are split again when they act (apply_loads).
+    for (const auto* l : {&loads_[(cycle + 1) % 2], &loads_[cycle % 2]}) {
+      put<std::uint8_t>(o, l->valid ? 1 : 0);
+      put_vector(o, l->reply.fx);
+      put_vector(o, l->reply.fy);
+      put_vector(o, l->reply.moment);
+      put<std::uint8_t>(o, l->reply.has_stiffness ? 1 : 0);
+      put_vector(o, l->reply.node_stiffness);
+    }
+  }
 }
 
 void CoupledFdmSide::save_loads(std::ostream& o, const InterfaceLoads& l) const {
@@ -599,10 +622,25 @@ void CoupledFdmSide::load_state(std::istream& i) {
     p.x = get<double>(i);
     p.y = get<double>(i);
   }
-  // Written by a concurrent run: the reply before the checkpoint's cycle, which acts in the cycle after it.
+  // Written by a concurrent run: the replies to the checkpoint's cycle and the one before (both still to act).
   if (scene_.coupling.mode == CouplingMode::concurrent) {
     if (cycle_offset_ == 0) throw std::runtime_error("coupled FDM checkpoint of cycle 0 cannot be resumed");
-    load_loads(i, loads_[(cycle_offset_ - 1) % 2], cycle_offset_ - 1);
+    const std::uint64_t limit = static_cast<std::uint64_t>(definition_.node_count()) + 16;
+    for (const std::uint64_t c : {cycle_offset_ - 1, cycle_offset_}) {
+      auto& l = loads_[c % 2];
+      l.valid = get<std::uint8_t>(i) != 0;
+      l.cycle = c;
+      get_vector(i, l.reply.fx, limit);
+      get_vector(i, l.reply.fy, limit);
+      get_vector(i, l.reply.moment, limit);
+      l.reply.has_stiffness = get<std::uint8_t>(i) != 0;
+      get_vector(i, l.reply.node_stiffness, limit);
+      if (l.reply.fx.size() != definition_.segment_count() || l.reply.fy.size() != l.reply.fx.size() ||
+          l.reply.moment.size() != l.reply.fx.size() ||
+          (l.reply.has_stiffness && l.reply.node_stiffness.size() != definition_.node_count())) {
+        throw std::runtime_error("coupled FDM checkpoint belongs to another interface (segment counts differ)");
+      }
+    }
   }
   if (i.peek() != std::char_traits<char>::eof()) {
     throw std::runtime_error(fmt::format("coupled FDM checkpoint has data past its end: was it written in another "

@@ -111,7 +111,9 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
     std::vector<double> fx, fy;
     std::vector<std::int32_t> stiffness_nodes;
     std::vector<double> stiffness_values;
+    protocol::CycleForces reply;  // concurrent mode: the reply itself, split again when it acts
   };
+  void split_loads(const protocol::CycleForces& reply, InterfaceLoads& loads) const;
   void save_loads(std::ostream& out, const InterfaceLoads& loads) const;
   void load_loads(std::istream& in, InterfaceLoads& loads, std::uint64_t cycle);
   std::vector<std::int32_t> load_nodes_;
