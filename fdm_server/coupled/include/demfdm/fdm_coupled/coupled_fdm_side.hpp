@@ -24,10 +24,12 @@ namespace demfdm::fdm_coupled {
 //   DEM cycle n: move the walls by v dt -> cycle the particles -> return each wall segment's load
 // With coupling.mode = "concurrent" (SPEC.md capability concurrent_exchange) the FDM computes cycle n+1 while
 // the DEM computes cycle n, so FDM cycle n applies the loads of DEM cycle n-2: two cycles old instead of one.
-// The interface then answers a wall displacement a cycle later, a lagged spring whose growth factor per cycle
-// the node-stiffness mass scaling (stiffness_factor) has to keep below the local damping's reach; a run is
-// stable with the same settings where the measured study (README) says so. The loads of the last two replies
-// are kept per cycle (loads_), so a checkpoint, which waits for the outstanding reply, changes nothing.
+// The interface then answers a wall displacement a cycle later: a spring lagged by two steps, which the
+// node-stiffness mass scaling (stiffness_factor) and the local damping have to keep from growing. Measured
+// (README, "Concurrent coupling"): both the default and the small cell run stably with the serial defaults,
+// and the load-settlement curve moves by less than a 12 % smaller step moves it. The last two replies are kept
+// per cycle (loads_) and split when they act, so a checkpoint or snapshot, which waits for the outstanding
+// reply, changes nothing.
 // The footing is rigid and smooth and covers the whole cell: over the clay it is a prescribed velocity of the
 // top nodes; over the column it is the DEM's loading-plate wall, moved with the same velocity. The total
 // footing load is the clay's reaction plus the column's (the plate segment's load).
