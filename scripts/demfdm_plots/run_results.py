@@ -25,6 +25,10 @@ class InterfaceProfile:
     cycle: int
     x: np.ndarray
     y: np.ndarray
+    # The column side's outward displacement averaged over the run's bulging window (m, against depth below the
+    # top, m), as fdm_server computes it; None in files written before it did.
+    averaged_depth: np.ndarray = None
+    averaged_bulging: np.ndarray = None
 
 
 @dataclass
@@ -90,9 +94,17 @@ def read_run_results(path, need_history_columns=HISTORY_COLUMNS):
                                                  settlement=float(g.attrs.get("settlement", np.nan)),
                                                  cycle=int(g.attrs.get("cycle", -1)),
                                                  x=np.asarray(g["x"][()], dtype=float),
-                                                 y=np.asarray(g["y"][()], dtype=float)))
+                                                 y=np.asarray(g["y"][()], dtype=float),
+                                                 averaged_depth=_optional_array(g, "averaged_depth"),
+                                                 averaged_bulging=_optional_array(g, "averaged_bulging")))
+            if "bulging_window" in f["interface"].attrs:
+                geometry["bulging_window"] = float(f["interface"].attrs["bulging_window"])
         title = scenario_title(dict(f.attrs), os.path.basename(os.path.dirname(os.path.abspath(path))))
     return RunResults(path=path, title=title, history=history, geometry=geometry, profiles=profiles)
+
+
+def _optional_array(group, name):
+    return np.asarray(group[name][()], dtype=float) if name in group else None
 
 
 def value_at_settlement(results, column, settlement):

@@ -1,5 +1,7 @@
 #include "demfdm/fdm_coupled/coupled_fdm_side.hpp"
 
+#include "demfdm/fdm_coupled/bulging_profile.hpp"
+
 #include <fmt/format.h>
 
 #include <toml++/toml.h>
@@ -330,25 +332,13 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
   s.stress_concentration_ratio = scene_.cell.has_column() && s.stress_clay != 0.0
                                      ? s.stress_column / s.stress_clay
                                      : std::numeric_limits<double>::quiet_NaN();
-  // Bulging: outward displacement of the column side (x - b) against depth below the current top.
-  const auto x = side_x();
-  const auto y = side_y();
-  const double b = scene_.cell.plane_strain.column_half_width;
-  double top = -1e300;
-  for (double v : y) top = std::max(top, v);
-  std::size_t imax = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] - b > x[imax] - b) imax = i;
-  }
-  if (!x.empty() && x[imax] - b > 0.0) {
-    s.max_bulging = x[imax] - b;
-    s.depth_of_max_bulging = top - y[imax];
-    double deepest = s.depth_of_max_bulging;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (x[i] - b >= 0.5 * s.max_bulging) deepest = std::max(deepest, top - y[i]);
-    }
-    s.bulging_depth = deepest;
-  }
+  // Bulging: outward displacement of the column side (x - b) against depth below the current top, averaged over
+  // coupling.bulging_window (bulging_profile.hpp says why node values alone are not the measure).
+  const BulgingSummary bulge = summarize_bulging(window_averaged_bulging(
+      side_x(), side_y(), scene_.cell.plane_strain.column_half_width, scene_.coupling.bulging_window));
+  s.max_bulging = bulge.max_bulging;
+  s.depth_of_max_bulging = bulge.depth_of_max_bulging;
+  s.bulging_depth = bulge.bulging_depth;
   s.cycles = cycles_;
   s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   s.max_unbalanced_force_ratio_loading = max_ratio_loading_;

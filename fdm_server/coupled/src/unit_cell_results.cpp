@@ -9,6 +9,7 @@
 #include "demfdm/common/run_metadata.hpp"
 #include "demfdm/common/snapshot_group.hpp"
 #include "demfdm/common/version.hpp"
+#include "demfdm/fdm_coupled/bulging_profile.hpp"
 
 namespace demfdm::fdm_coupled {
 namespace {
@@ -38,6 +39,10 @@ UnitCellResults::UnitCellResults(const std::string& out_dir, const UnitCellScene
   file_.set_real_attribute("/geometry", "height", c.height);
   file_.set_real_attribute("/geometry", "column_length", c.column_length);
   file_.set_real_attribute("/geometry", "thickness", c.thickness);
+  column_half_width_ = c.plane_strain.column_half_width;
+  bulging_window_ = scene.coupling.bulging_window;
+  file_.ensure_group("/interface");
+  file_.set_real_attribute("/interface", "bulging_window", scene.coupling.bulging_window);
   file_.set_real_attribute("/geometry", "area_replacement_ratio", c.area_ratio);
   file_.set_real_attribute("/geometry", "axisymmetric_cell_radius", c.axisymmetric.cell_radius);
   file_.set_real_attribute("/geometry", "axisymmetric_column_radius", c.axisymmetric.column_radius);
@@ -59,6 +64,9 @@ void UnitCellResults::interface_profile(std::uint64_t index, double settlement, 
   const std::string g = fmt::format("/interface/{:06d}", index);
   file_.write_dataset(g + "/x", std::span<const double>(x));
   file_.write_dataset(g + "/y", std::span<const double>(y));
+  const BulgingProfile averaged = window_averaged_bulging(x, y, column_half_width_, bulging_window_);
+  file_.write_dataset(g + "/averaged_depth", std::span<const double>(averaged.depth));
+  file_.write_dataset(g + "/averaged_bulging", std::span<const double>(averaged.displacement));
   file_.set_real_attribute(g, "settlement", settlement);
   file_.set_integer_attribute(g, "cycle", static_cast<std::int64_t>(cycle));
   history_->flush();

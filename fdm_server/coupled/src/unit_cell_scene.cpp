@@ -105,6 +105,7 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
     s.coupling.snapshot_settlements =
         c->real_array("snapshot_settlements", {0.005, 0.01, 0.02, 0.03}, ArraySize::between(0, 1000),
                       RealRange::positive());
+    s.coupling.bulging_window = c->real("bulging_window", s.cell.height / 8.0, RealRange::closed(0.0, s.cell.height));
     s.coupling.checkpoint_interval = c->integer("checkpoint_interval", 0, IntegerRange::closed(0, 1'000'000'000));
     s.coupling.use_node_stiffness = c->boolean("use_node_stiffness", true);
     s.coupling.stiffness_factor = c->real("stiffness_factor", 512.0, RealRange::closed(1.0, 1.0e6));

@@ -53,6 +53,8 @@ class UnitCellResults {
   std::string out_dir_;
   H5File file_;
   std::unique_ptr<HistoryWriter> history_;
+  double column_half_width_ = 0.0;  // for the window-averaged bulging written with each profile
+  double bulging_window_ = 0.0;
 };
 
 }  // namespace demfdm::fdm_coupled

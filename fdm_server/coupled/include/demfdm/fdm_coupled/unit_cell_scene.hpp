@@ -45,6 +45,8 @@ struct CouplingSettings {
   std::int64_t history_interval = 50;     // cycles between history rows
   std::vector<double> snapshot_settlements = {0.005, 0.01, 0.02, 0.03};  // m
   std::int64_t checkpoint_interval = 0;   // cycles; 0: none
+  double bulging_window = 0.05;           // m: depth window of the bulging numbers (bulging_profile.hpp); the scene
+                                          // reader defaults it to an eighth of the cell height
   bool use_node_stiffness = true;         // add the DEM contact stiffness to the clay's mass scaling
   // Weight of that stiffness in the mass scaling. The DEM's loads act one cycle late, and a lagged spring
   // k on a mass m stepped by central differences grows by sqrt(1 + k dt^2 / m) per cycle undamped; scaling
