@@ -246,6 +246,22 @@ def _untreated_summary_line(out_dir):
     return text
 
 
+def _loading_rate_line(out_dir):
+    """The quasi-static verdicts the two sides wrote: the DEM column's largest inertial number
+    (dem_summary.json) and the FDM's unbalanced force ratios while loading (summary.json); None if neither."""
+    dem = _read_summary(os.path.join(out_dir, "dem_summary.json"))
+    fdm = _read_summary(os.path.join(out_dir, "summary.json"))
+    parts = []
+    i_max, limit = _number(dem, "max_inertial_number"), _number(dem, "quasi_static_limit")
+    if i_max is not None and limit is not None:
+        verdict = "quasi-static" if i_max <= limit else "NOT quasi-static: lower loading.footing_velocity"
+        parts.append(f"column inertial number up to {i_max:.2g} (limit {limit:.0e}: {verdict})")
+    mean_ratio = _number(fdm, "max_mean_unbalanced_force_ratio_loading")
+    if mean_ratio is not None:
+        parts.append(f"clay mean unbalanced force ratio up to {mean_ratio:.2g} while loading")
+    return "loading rate: " + "; ".join(parts) if parts else None
+
+
 def _run_untreated(fdm_server, out_dir, console):
     """The untreated reference of a finished coupled run: `fdm_server run DIR/scenario.toml --out DIR/untreated
     --quiet --time-step DT`, DT the coupled run's time step, so that both cells are loaded at the same rate per
@@ -288,6 +304,9 @@ def _launch(repo_root, plan, no_plots, console, untreated_fdm=None):
     code = run.run()
     console.note(_summary(run, code))
     _record_result(plan.out_dir, run, code)
+    rate = _loading_rate_line(plan.out_dir)
+    if rate:
+        console.note(rate)
     if code != EXIT_OK or run.interrupted:
         return code
     if untreated_fdm is not None and not _run_untreated(untreated_fdm, plan.out_dir, console):

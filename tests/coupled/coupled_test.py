@@ -112,6 +112,34 @@ class CoupledRun(unittest.TestCase):
             L = f["/geometry"].attrs["column_length"]
         self.assertLess(s["depth_of_max_bulging_m"], 0.5 * L, "bulging largest in the upper half of the column")
 
+    def test_quasi_static_check_by_the_inertial_number(self):
+        # I = (v / H) d sqrt(rho_s / p) (GDR MiDi 2004), recomputed here from the DEM history: v the footing
+        # speed, H the column's present height, d the gradation's mid diameter, p the plate pressure over b
+        # (checked from 1 kPa, past seating). The last row is left out: the footing's last step is shortened to
+        # land on the target settlement.
+        with open(os.path.join(self.out, "dem_summary.json")) as f:
+            s = json.load(f)
+        d = history(os.path.join(self.out, "dem.h5"))
+        r = history(os.path.join(self.out, "results.h5"))
+        with h5py.File(os.path.join(self.out, "results.h5"), "r") as f:
+            b = f["/geometry"].attrs["column_half_width"]
+            L = f["/geometry"].attrs["column_length"]
+        # Present height: the settlement at the DEM row's cycle, from the FDM history (rows on the same cycles).
+        H = L - np.interp(d["cycle"], r["cycle"], r["settlement"])
+        v, diameter, rho = 0.3, 2 * 0.625e-3, 2650.0  # small_cell.toml: footing_velocity, radii 0.5-0.75 mm
+        self.assertAlmostEqual(s["mean_grain_diameter_m"], diameter, places=15)
+        moving = d["inertial_number"] > 0.0
+        moving[-1] = False
+        self.assertGreater(np.count_nonzero(moving), 100, "the check ran while the footing moved")
+        pressure = np.abs(d["plate_reaction_y"]) / b
+        self.assertTrue(np.all(pressure[moving] >= 1e3))
+        expected = (v / H[moving]) * diameter * np.sqrt(rho / pressure[moving])
+        np.testing.assert_allclose(d["inertial_number"][moving], expected, rtol=1e-9)
+        self.assertEqual(s["max_inertial_number"], np.max(d["inertial_number"]))
+        # The verdict follows from the largest value (this cell is loaded fast, 3 strain/s, to be short: it may
+        # fail the check; FastLoading shows a clearly fast footing is flagged).
+        self.assertEqual(s["quasi_static"], s["max_inertial_number"] <= s["quasi_static_limit"])
+
     def test_other_transports_give_the_same_history(self):
         reference = history(os.path.join(self.out, "results.h5"))
         for transport in ("unix", "mpi"):
@@ -122,6 +150,24 @@ class CoupledRun(unittest.TestCase):
                 self.assertEqual(sorted(h), sorted(reference))
                 for k in reference:
                     np.testing.assert_array_equal(h[k], reference[k], err_msg=f"{transport}: /history/{k}")
+
+
+class FastLoading(unittest.TestCase):
+    def test_a_fast_footing_is_reported_not_quasi_static(self):
+        # 5 m/s on the small cell: the column's inertial number passes 1e-3 before the overlap detector stops
+        # the run; both verdicts must reach the user.
+        with open(SCENE) as f:
+            text = f.read()
+        self.assertIn("footing_velocity = 0.3", text)
+        scene = os.path.join(WORK, "fast_cell.toml")
+        with open(scene, "w") as f:
+            f.write(text.replace("footing_velocity = 0.3", "footing_velocity = 5.0"))
+        p, out = run_cell("fast", scene=scene)
+        with open(os.path.join(out, "dem_summary.json")) as f:
+            s = json.load(f)
+        self.assertFalse(s["quasi_static"])
+        self.assertGreater(s["max_inertial_number"], s["quasi_static_limit"])
+        self.assertIn("NOT quasi-static", p.stdout + p.stderr)
 
 
 class SwappedSide(unittest.TestCase):

@@ -15,6 +15,7 @@
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/version.hpp"
 #include "demfdm/dem/gradation.hpp"
+#include "demfdm/dem/inertial_number.hpp"
 #include "demfdm/dem/instability_error.hpp"
 
 namespace demfdm::dem_coupled {
@@ -160,6 +161,26 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
       stiffness_floor_[b] += share;
     }
   }
+  {
+    // For the quasi-static check: the loading plate's nodes and width, and the grains' mean diameter (the
+    // gradation's mid size, as above).
+    mean_diameter_ = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
+    std::vector<char> on_plate(d.node_count(), 0);
+    double plate_min = 1e300, plate_max = -1e300;
+    for (std::size_t j = 0; j < d.segment_count(); ++j) {
+      if (d.segment_boundary[j] != protocol::BoundaryKind::kLoadingPlate) continue;
+      for (auto n : {d.segment_a[j], d.segment_b[j]}) {
+        on_plate[n] = 1;
+        plate_min = std::min(plate_min, d.node_x[n]);
+        plate_max = std::max(plate_max, d.node_x[n]);
+      }
+    }
+    plate_nodes_.clear();
+    for (std::uint32_t n = 0; n < d.node_count(); ++n) {
+      if (on_plate[n]) plate_nodes_.push_back(n);
+    }
+    plate_width_ = plate_nodes_.empty() ? 0.0 : plate_max - plate_min;
+  }
   make_output();
   protocol::InterfaceAck ack;
   ack.particle_count = static_cast<std::uint32_t>(model_->balls().size());
@@ -169,13 +190,17 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
   return ack;
 }
 
+namespace {
+constexpr std::size_t kInertialNumberColumn = 8;  // in the history columns below
+}  // namespace
+
 void CoupledDemSide::make_output() {
   const auto dir = std::filesystem::path(out_dir_);
   if (resume_ && std::filesystem::exists(dir / "dem.h5")) {
     std::filesystem::rename(dir / "dem.h5", dir / "dem.before_resume.h5");
   }
   std::vector<std::string> columns{"cycle", "time", "wall_force_x", "wall_force_y", "plate_reaction_y",
-                                   "kinetic_energy", "max_overlap_ratio", "contacts"};
+                                   "kinetic_energy", "max_overlap_ratio", "contacts", "inertial_number"};
   if (model_->settings().features.energy) {
     // Energy budget (dem.energy_tracking = true): work of the walls (the clay and the footing) and of gravity
     // against what is stored (kinetic, contact strain) and dissipated (slip, dashpots, local damping).
@@ -197,6 +222,10 @@ void CoupledDemSide::make_output() {
     for (std::size_t r = 0; r < data[0].size() && data[0][r] <= static_cast<double>(cycle_offset_); ++r) {
       for (std::size_t c = 0; c < columns.size(); ++c) row[c] = r < data[c].size() ? data[c][r] : 0.0;
       output_->append_history(std::span<const double>(row));
+      if (row[kInertialNumberColumn] > max_inertial_number_) {  // the quasi-static check spans the whole run
+        max_inertial_number_ = row[kInertialNumberColumn];
+        max_inertial_number_cycle_ = static_cast<std::uint64_t>(row[0]);
+      }
     }
   }
   output_->write_snapshot(*model_);
@@ -249,6 +278,7 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
   out.summary.particle_count = s.particle_count;
   out.summary.contact_count = s.contact_count;
   if (sample) {
+    track_inertial_number(cycle, in, s.plate_reaction_y);
     // Totals of what the walls carry, for the action = reaction check against the FDM side's history.
     wall_fx_ = wall_fy_ = 0.0;
     for (std::size_t j = 0; j < out.fx.size(); ++j) {
@@ -263,13 +293,39 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
       const auto state = model_->energy_state();
       output_->append_history({static_cast<double>(cycle), model_->time(), wall_fx_, wall_fy_,
                                s.plate_reaction_y, state.kinetic, s.max_overlap_ratio,
-                               static_cast<double>(s.contact_count), e.wall_work, e.body_work, e.friction,
+                               static_cast<double>(s.contact_count), inertial_number_, e.wall_work, e.body_work, e.friction,
                                e.viscous, e.local_damping, state.strain});
     } else {
       output_->append_history({static_cast<double>(cycle), model_->time(), wall_fx_, wall_fy_,
                                s.plate_reaction_y, s.kinetic_energy, s.max_overlap_ratio,
-                               static_cast<double>(s.contact_count)});
+                               static_cast<double>(s.contact_count), inertial_number_});
     }
+  }
+}
+
+void CoupledDemSide::track_inertial_number(std::uint64_t cycle, const protocol::CycleVelocities& in,
+                                           double plate_force_y) {
+  inertial_number_ = 0.0;
+  if (plate_nodes_.empty() || !(plate_width_ > 0.0)) return;
+  double x0, x1, y0, y1;
+  interface_->bounding_box(x0, x1, y0, y1);  // the column's present height: the rate is v / h
+  const double height = y1 - y0;
+  double vy = 0.0;
+  for (auto n : plate_nodes_) vy += in.vy[n];
+  vy /= static_cast<double>(plate_nodes_.size());
+  const double pressure = std::abs(plate_force_y) / (plate_width_ * model_->settings().thickness);
+  if (!(height > 0.0) || pressure < dem::kSeatingPressure) return;
+  inertial_number_ = dem::inertial_number(vy / height, mean_diameter_, scene_.common.ball.density, pressure);
+  if (inertial_number_ > max_inertial_number_) {
+    max_inertial_number_ = inertial_number_;
+    max_inertial_number_cycle_ = cycle;
+  }
+  if (!warned_rate_ && inertial_number_ > dem::kQuasiStaticInertialNumber) {
+    warned_rate_ = true;
+    std::fprintf(stderr,
+                 "warning: cycle %llu: the column's inertial number I = %.3g exceeds %.0e: the loading is not "
+                 "quasi-static (lower loading.footing_velocity)\n",
+                 static_cast<unsigned long long>(cycle), inertial_number_, dem::kQuasiStaticInertialNumber);
   }
 }
 
@@ -326,6 +382,24 @@ void CoupledDemSide::finish(protocol::ShutdownReason) {
   finished_ = true;
   output_->write_snapshot(*model_);
   output_->flush();
+  write_dem_summary();
+}
+
+void CoupledDemSide::write_dem_summary() const {
+  // The DEM side's own verdicts, beside the FDM side's summary.json (the orchestrator prints both).
+  const auto path = std::filesystem::path(out_dir_) / "dem_summary.json";
+  std::ofstream out(path);
+  out << fmt::format(
+      "{{\n"
+      "  \"particles\": {},\n"
+      "  \"mean_grain_diameter_m\": {},\n"
+      "  \"max_inertial_number\": {},\n"
+      "  \"cycle_of_max_inertial_number\": {},\n"
+      "  \"quasi_static_limit\": {},\n"
+      "  \"quasi_static\": {}\n"
+      "}}\n",
+      model_->balls().size(), mean_diameter_, max_inertial_number_, max_inertial_number_cycle_,
+      dem::kQuasiStaticInertialNumber, max_inertial_number_ <= dem::kQuasiStaticInertialNumber ? "true" : "false");
 }
 
 int serve_coupled(const protocol::ServerOptions& options) {

@@ -70,6 +70,15 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   bool stiffness_ = false;
   std::vector<double> stiffness_floor_;  // per node: the wall-contact stiffness of a fully covered wall
   double wall_fx_ = 0.0, wall_fy_ = 0.0;
+  // Quasi-static check (inertial_number.hpp): the footing's strain rate on the column, from the plate nodes'
+  // velocity over the column's present height, against the plate pressure and the grains' mean size.
+  void write_dem_summary() const;
+  void track_inertial_number(std::uint64_t cycle, const protocol::CycleVelocities& in, double plate_force_y);
+  std::vector<std::uint32_t> plate_nodes_;
+  double plate_width_ = 0.0, mean_diameter_ = 0.0;
+  double inertial_number_ = 0.0, max_inertial_number_ = 0.0;
+  std::uint64_t max_inertial_number_cycle_ = 0;
+  bool warned_rate_ = false;
   bool finished_ = false;
   bool resume_ = false;
   std::uint64_t cycle_offset_ = 0;  // cycles before this session (a resumed run)
