@@ -1,26 +1,33 @@
 #include "demfdm/fdm_coupled/clay_unit_cell.hpp"
 
 #include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/grid_distortion.hpp"
 #include "demfdm/fdm/grid_generation.hpp"
 #include "demfdm/fdm/initial_stress.hpp"
 
 namespace demfdm::fdm_coupled {
 
+fdm::UnitCellMesh make_untreated_cell_mesh(const fdm::UnitCellGeometry& g) {
+  // The whole cell is one block; the x = 0 edge is the cell's symmetry axis.
+  fdm::UnitCellMesh mesh;
+  const auto x = fdm::graded_lines(0.0, g.cell_half_width, g.zones_across + g.zones_under_column, 1.0);
+  const auto y = fdm::graded_lines(0.0, g.height, g.zones_along_column, 1.0);
+  mesh.grid = fdm::make_rectangular_grid(x, y);
+  mesh.top_nodes = fdm::nodes_at_y(mesh.grid, g.height);
+  mesh.base_nodes = fdm::nodes_at_y(mesh.grid, 0.0);
+  mesh.outer_nodes = fdm::nodes_at_x(mesh.grid, g.cell_half_width);
+  mesh.axis_nodes = fdm::nodes_at_x(mesh.grid, 0.0);
+  if (g.distortion != 0.0) {
+    fdm::distort_interior_nodes(mesh.grid, g.distortion, g.distortion_seed);
+    fdm::validate_grid(mesh.grid);
+  }
+  return mesh;
+}
+
 ClayUnitCell build_clay_unit_cell(const UnitCellScene& scene) {
   ClayUnitCell cell;
   const fdm::UnitCellGeometry& g = scene.grid;
-  if (scene.cell.has_column()) {
-    cell.mesh = fdm::make_unit_cell_mesh(g);
-  } else {
-    // Untreated clay: the whole cell is one block; the x = 0 edge is the cell's symmetry axis.
-    const auto x = fdm::graded_lines(0.0, g.cell_half_width, g.zones_across + g.zones_under_column, 1.0);
-    const auto y = fdm::graded_lines(0.0, g.height, g.zones_along_column, 1.0);
-    cell.mesh.grid = fdm::make_rectangular_grid(x, y);
-    cell.mesh.top_nodes = fdm::nodes_at_y(cell.mesh.grid, g.height);
-    cell.mesh.base_nodes = fdm::nodes_at_y(cell.mesh.grid, 0.0);
-    cell.mesh.outer_nodes = fdm::nodes_at_x(cell.mesh.grid, g.cell_half_width);
-    cell.mesh.axis_nodes = fdm::nodes_at_x(cell.mesh.grid, 0.0);
-  }
+  cell.mesh = scene.cell.has_column() ? fdm::make_unit_cell_mesh(g) : make_untreated_cell_mesh(g);
   cell.model = fdm::make_model(cell.mesh.grid);
   auto& m = cell.model;
   const auto zones = fdm::all_zones(m);

@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+
+#include "demfdm/fdm_coupled/clay_unit_cell.hpp"
 
 namespace demfdm::fdm_coupled {
 namespace {
@@ -88,6 +91,20 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
     g.zones_below_tip = static_cast<std::int32_t>(grid->integer("zones_below_tip", 10, IntegerRange::closed(1, 4000)));
     g.zones_under_column =
         static_cast<std::int32_t>(grid->integer("zones_under_column", 4, IntegerRange::closed(1, 2000)));
+    // Interior nodes moved at random by up to this fraction of the local zone size (mesh-quality studies,
+    // scripts/stability_map); 0 keeps the regular grid. From about 0.25 on a zone can fold: refused here.
+    g.distortion = grid->real("distortion", 0.0, RealRange::closed(0.0, 0.45));
+    g.distortion_seed = static_cast<std::uint64_t>(grid->integer("distortion_seed", 1, IntegerRange::at_least(0)));
+    if (g.distortion > 0.0) {
+      // Both grids a run builds: the treated cell's and its untreated reference's (the clay alone).
+      try {
+        if (s.cell.has_column()) (void)fdm::make_unit_cell_mesh(g);
+        (void)make_untreated_cell_mesh(g);
+      } catch (const std::invalid_argument& e) {
+        throw grid->error("distortion", fmt::format("= {} folds the grid ({}); lower it or change "
+                                                    "'clay.grid.distortion_seed'", g.distortion, e.what()));
+      }
+    }
   }
 
   const auto loading = root.table("loading");
@@ -98,7 +115,10 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
 
   if (const auto c = root.optional_table("coupling")) {
     s.coupling.time_step = c->real("time_step", 0.0, RealRange::non_negative());
-    s.coupling.time_step_safety = c->real("time_step_safety", 0.8, RealRange::open_closed(0.0, 1.0));
+    // Fraction of the step the DEM side reports (half its critical step). Above 2 the step exceeds the DEM's
+    // critical step: allowed for stability studies (scripts/stability_map), where the servers' instability
+    // detectors are expected to stop the run (exit 1).
+    s.coupling.time_step_safety = c->real("time_step_safety", 0.8, RealRange::open_closed(0.0, 10.0));
     s.coupling.max_time_step = c->real("max_time_step", 1.0e-4, RealRange::positive());
     s.coupling.position_interval = c->integer("position_interval", 100, IntegerRange::closed(1, 1'000'000));
     s.coupling.history_interval = c->integer("history_interval", 50, IntegerRange::closed(1, 1'000'000));

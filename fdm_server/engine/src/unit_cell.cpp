@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/grid_distortion.hpp"
 #include "demfdm/fdm/grid_generation.hpp"
 
 namespace demfdm::fdm {
@@ -56,6 +57,11 @@ UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& g) {
   mesh.base_nodes = nodes_at_y(grid, 0.0, tol);
   mesh.outer_nodes = nodes_at_x(grid, B, tol);
   if (floating) mesh.axis_nodes = nodes_at_x(grid, 0.0, tol);
+  // Last, so the node lists above are found on the regular lines (their nodes do not move).
+  if (g.distortion != 0.0) {
+    distort_interior_nodes(mesh.grid, g.distortion, g.distortion_seed);
+    validate_grid(mesh.grid);
+  }
   return mesh;
 }
 

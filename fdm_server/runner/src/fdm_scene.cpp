@@ -8,6 +8,7 @@
 
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/grid_distortion.hpp"
 #include "demfdm/fdm/grid_generation.hpp"
 #include "demfdm/fdm/initial_stress.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
@@ -62,20 +63,7 @@ fdm::Grid read_grid(const ScenarioTable& fdm_table) {
     const auto seed = g.integer("distortion_seed", 1, IntegerRange::at_least(0));
     if (distortion > 0.0) {
       // Interior nodes moved by up to `distortion` of the neighbouring zone sizes (a distorted patch-test grid).
-      std::uint64_t state = static_cast<std::uint64_t>(seed);
-      auto next = [&] {
-        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-        return static_cast<double>(state >> 11) * (2.0 / 9007199254740992.0) - 1.0;
-      };
-      const std::size_t nx1 = x.size();
-      for (std::size_t j = 1; j + 1 < y.size(); ++j) {
-        for (std::size_t i = 1; i + 1 < nx1; ++i) {
-          const double hx = std::min(x[i] - x[i - 1], x[i + 1] - x[i]);
-          const double hy = std::min(y[j] - y[j - 1], y[j + 1] - y[j]);
-          grid.x[j * nx1 + i] += distortion * hx * next();
-          grid.y[j * nx1 + i] += distortion * hy * next();
-        }
-      }
+      fdm::distort_interior_nodes(grid, distortion, static_cast<std::uint64_t>(seed));
       fdm::validate_grid(grid);
     }
     return grid;

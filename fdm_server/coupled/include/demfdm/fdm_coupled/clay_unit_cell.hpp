@@ -12,6 +12,10 @@ struct ClayUnitCell {
   fdm::UnitCellMesh mesh;
 };
 
+// The untreated cell's grid (no column): one block over 0 <= x <= B with zones_across + zones_under_column
+// zones across and zones_along_column along; distorted like the treated one (geometry.distortion).
+fdm::UnitCellMesh make_untreated_cell_mesh(const fdm::UnitCellGeometry& geometry);
+
 // Without a column (cell.column_length = 0) the cell is a plain block: no interface nodes.
 ClayUnitCell build_clay_unit_cell(const UnitCellScene& scene);
 

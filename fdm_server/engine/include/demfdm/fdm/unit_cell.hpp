@@ -21,6 +21,8 @@ struct UnitCellGeometry {
   double along_ratio = 1.0;              // from the top down
   std::int32_t zones_below_tip = 10;     // floating column: between y = 0 and the tip
   std::int32_t zones_under_column = 4;   // floating column: between x = 0 and x = b below the tip
+  double distortion = 0.0;            // interior nodes moved by up to this fraction of the local zone size; 0: regular
+  std::uint64_t distortion_seed = 1;  // seed of those offsets (distort_interior_nodes, grid_distortion.hpp)
 };
 
 enum class SegmentKind : std::uint8_t { column_side = 0, column_base = 1 };
@@ -44,7 +46,9 @@ struct UnitCellMesh {
   std::vector<std::int32_t> axis_nodes;    // x = 0 (floating column only)
 };
 
-// Throws std::invalid_argument unless 0 < b < B, H > 0, L > 0 and the zone counts are within 1..10000.
+// Throws std::invalid_argument unless 0 < b < B, H > 0, L > 0, the zone counts are within 1..10000 and
+// 0 <= distortion < 1, or when the distortion folds a zone (validate_grid's message). With a distortion only
+// interior nodes move: the interface, the footing, the base and the outer wall keep their lines.
 UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& geometry);
 
 // Standard cell boundaries: smooth rigid base (vy = 0), smooth rigid outer wall (vx = 0 at x = B), symmetry

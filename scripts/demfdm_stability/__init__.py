@@ -1,0 +1,2 @@
+"""scripts/stability_map: a numerical stability map of the coupled DEM-FDM unit cell (standard library only;
+the picture is drawn by stability_plot.py under Debian's /usr/bin/python3 with matplotlib)."""

@@ -1,0 +1,143 @@
+"""The command line of scripts/stability_map: runs the cases of sweep_plan.py, writes DIR/stability.csv, draws
+DIR/stability.png (stability_plot.py under /usr/bin/python3) and prints the counts per class."""
+import argparse
+import csv
+import os
+import subprocess
+import sys
+import time
+
+from . import run_case, run_classes, scenario_overrides, sweep_plan
+
+DESCRIPTION = """\
+stability_map: sweeps the coupled DEM-FDM unit cell over the time-step safety factor (up to and beyond the
+DEM's critical step), the DEM/FDM stiffness ratio, the loading rate and the grid distortion, runs each case
+with `scripts/demfdm run`, and classifies it: stable, stopped by detector (a server's instability diagnostic),
+refused (the scenario validation or the DEM's time-step guard refused the value), and the classes that must
+never happen: failed (exit 1 without a diagnostic), silent NaN, crash, hang (killed by our timeout)."""
+
+EPILOG = """\
+output in DIR: stability.csv (one row per run: knobs, class, exit codes, diagnostic, wall time), stability.png
+(needs /usr/bin/python3 with matplotlib), runs/NAME.toml and runs/NAME/ (each run's scenario and outputs),
+runs/NAME.log (the orchestrator's output).
+exit codes: 0 no run in a must-never class; 1 some run is; 2 usage error."""
+
+CSV_COLUMNS = ("name", "sweep", "baseline", "time_step_safety", "beyond_critical", "force_timestep", "wall_kn",
+               "ball_kn", "clay_young", "stiffness_ratio", "footing_velocity", "distortion", "target_settlement",
+               "class", "detail", "exit_code", "dem_exit", "fdm_exit", "diagnostic", "wall_time_s", "cycles",
+               "stress_total_Pa", "stress_column_Pa", "column_stress_vs_baseline")
+
+
+def knob_values(scenario):
+    get = scenario_overrides.get
+    safety = get(scenario, sweep_plan.SAFETY, sweep_plan.DEFAULTS[sweep_plan.SAFETY])
+    wall_kn = get(scenario, sweep_plan.WALL_KN)
+    young = get(scenario, sweep_plan.YOUNG)
+    thickness = get(scenario, "dem.thickness", 1.0)
+    ratio = wall_kn / (young * thickness) if wall_kn and young else ""
+    return {
+        "time_step_safety": safety,
+        "beyond_critical": int(safety > sweep_plan.CRITICAL_SAFETY),
+        "force_timestep": int(bool(get(scenario, sweep_plan.FORCE, sweep_plan.DEFAULTS[sweep_plan.FORCE]))),
+        "wall_kn": wall_kn,
+        "ball_kn": get(scenario, "dem.ball.kn"),
+        "clay_young": young,
+        "stiffness_ratio": ratio,
+        "footing_velocity": get(scenario, sweep_plan.VELOCITY),
+        "distortion": get(scenario, sweep_plan.DISTORTION, sweep_plan.DEFAULTS[sweep_plan.DISTORTION]),
+        "target_settlement": get(scenario, "loading.target_settlement"),
+    }
+
+
+def _row(result, baseline_column_stress):
+    s = result.summary
+    column = run_case.finite_or_blank(s.get("stress_column_Pa"))
+    relative = column / baseline_column_stress if column != "" and baseline_column_stress else ""
+    return {
+        "name": result.case.name, "sweep": result.case.sweep, "baseline": int(result.case.baseline),
+        **result.knobs,
+        "class": result.run_class, "detail": result.detail,
+        "exit_code": result.exit_code, "dem_exit": "" if result.dem_exit is None else result.dem_exit,
+        "fdm_exit": "" if result.fdm_exit is None else result.fdm_exit,
+        "diagnostic": result.diagnostic, "wall_time_s": f"{result.wall_time:.2f}",
+        "cycles": run_case.finite_or_blank(s.get("cycles")),
+        "stress_total_Pa": run_case.finite_or_blank(s.get("stress_total_Pa")),
+        "stress_column_Pa": column,
+        "column_stress_vs_baseline": f"{relative:.4f}" if relative != "" else "",
+    }
+
+
+def write_csv(path, results):
+    baseline = next((r for r in results if r.case.baseline and r.run_class == run_classes.STABLE), None)
+    baseline_stress = run_case.finite_or_blank(baseline.summary.get("stress_column_Pa")) if baseline else ""
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS)
+        writer.writeheader()
+        for r in results:
+            writer.writerow(_row(r, baseline_stress or None))
+
+
+def draw(csv_path, png_path, python):
+    script = os.path.join(os.path.dirname(os.path.realpath(__file__)), "stability_plot.py")
+    try:
+        done = subprocess.run([python, script, csv_path, png_path], capture_output=True, text=True)
+    except OSError as e:
+        return f"no picture: cannot run {python}: {e.strerror}"
+    if done.returncode != 0:
+        return f"no picture: {python} {script} failed: {done.stderr.strip().splitlines()[-1:]}"
+    return None
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="stability_map", description=DESCRIPTION, epilog=EPILOG,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if needed)")
+    p.add_argument("--quick", action="store_true", help="about ten short runs (under a minute) instead of the map")
+    p.add_argument("--scenario", metavar="FILE",
+                   help="base scenario (default: tests/coupled/small_cell.toml of this repository)")
+    p.add_argument("--bin-dir", metavar="DIR", help="where dem_server and fdm_server are (default: build/bin)")
+    p.add_argument("--timeout", type=float, default=None, metavar="S",
+                   help="seconds one run may take before it is killed and counted as a hang "
+                        "(default 60 with --quick, 300 otherwise)")
+    p.add_argument("--only", metavar="SWEEP", action="append",
+                   help="run only the cases of this sweep (repeatable; the baseline always runs)")
+    p.add_argument("--plot-python", default="/usr/bin/python3", metavar="PYTHON",
+                   help="the Python with matplotlib that draws stability.png (default /usr/bin/python3)")
+    p.add_argument("--no-plot", action="store_true", help="do not draw stability.png")
+    return p
+
+
+def main(argv, repo_root):
+    args = build_parser().parse_args(argv)
+    base_path = args.scenario or os.path.join(repo_root, "tests", "coupled", "small_cell.toml")
+    try:
+        base = scenario_overrides.load(base_path)
+    except (OSError, ValueError) as e:
+        print(f"stability_map: {base_path}: {e}", file=sys.stderr)
+        return 2
+    cases = sweep_plan.quick_plan() if args.quick else sweep_plan.full_plan()
+    if args.only:
+        cases = [c for c in cases if c.baseline or c.sweep in args.only]
+    timeout_s = args.timeout if args.timeout is not None else (60.0 if args.quick else 300.0)
+    os.makedirs(args.out, exist_ok=True)
+    demfdm = os.path.join(repo_root, "scripts", "demfdm")
+    results = []
+    start = time.monotonic()
+    for k, case in enumerate(cases, 1):
+        r = run_case.run(case, base, base_path, args.out, demfdm, args.bin_dir, timeout_s, knob_values)
+        results.append(r)
+        note = f" [{r.detail}]" if r.detail else ""
+        diag = f": {r.diagnostic}" if r.diagnostic else ""
+        print(f"[{k}/{len(cases)}] {case.name}: {r.run_class}{note} ({r.wall_time:.1f} s){diag}", flush=True)
+    csv_path = os.path.join(args.out, "stability.csv")
+    write_csv(csv_path, results)
+    print(f"wrote {csv_path} ({len(results)} runs, {time.monotonic() - start:.0f} s)")
+    if not args.no_plot:
+        problem = draw(csv_path, os.path.join(args.out, "stability.png"), args.plot_python)
+        print(problem or f"wrote {os.path.join(args.out, 'stability.png')}")
+    counts = {c: sum(1 for r in results if r.run_class == c) for c in run_classes.ALL}
+    print("counts: " + ", ".join(f"{c} {n}" for c, n in counts.items()))
+    bad = [r for r in results if r.run_class in run_classes.MUST_NEVER]
+    for r in bad:
+        print(f"MUST NEVER HAPPEN: {r.case.name}: {r.run_class} ({r.detail}) {r.diagnostic}", file=sys.stderr)
+    return 1 if bad else 0
