@@ -8,6 +8,8 @@ from . import run_classes as rc
 
 _INSTABILITY = re.compile(r"instability at cycle \d+: .*")
 _SIDES = ("dem", "fdm")
+# A number printed as nan or inf by printf ("nan", "-inf") or streams; not words like "information".
+_NON_FINITE_WORD = re.compile(r"(?<![A-Za-z_])[-+]?(nan|inf)(inity)?(?![A-Za-z_])", re.IGNORECASE)
 _GUARD = re.compile(r"time step \S+ s exceeds the critical time step .*")
 
 
@@ -69,8 +71,11 @@ def _error_message(texts):
     return ""
 
 
-def classify(run_dir, exit_code, timed_out, stderr_text, summary_name="summary.json", logs=("dem.log", "fdm.log")):
-    """(class, detail, diagnostic) of one run. `exit_code` is the launched program's (negative: signal)."""
+def classify(run_dir, exit_code, timed_out, stderr_text, summary_name="summary.json", logs=("dem.log", "fdm.log"),
+             h5_check=None):
+    """(class, detail, diagnostic) of one run. `exit_code` is the launched program's (negative: signal).
+    `h5_check(run_dir)`, when given, looks into the run's HDF5 files: None when every number is finite (or
+    nothing could be checked), else what is not. `summary_name` None: the run writes no summary."""
     log_texts = [_read_text(os.path.join(run_dir, name)) for name in logs]
     diagnostic = first_instability(log_texts + [stderr_text])
     if timed_out:
@@ -82,14 +87,21 @@ def classify(run_dir, exit_code, timed_out, stderr_text, summary_name="summary.j
         signals = ", ".join(f"{s} signal {-c}" for s, c in zip(_SIDES, sides) if c is not None and c < 0)
         return rc.CRASH, signals, diagnostic
     if exit_code == 0:
-        try:
-            with open(os.path.join(run_dir, summary_name), encoding="utf-8") as f:
-                summary = json.load(f)
-        except (OSError, ValueError) as e:
-            return rc.SILENT_NAN, f"exit 0 but no readable {summary_name}: {e}", ""
-        bad = _non_finite_entries(summary)
-        if bad:
-            return rc.SILENT_NAN, "non-finite " + ", ".join(bad[:5]), ""
+        if summary_name is not None:
+            try:
+                with open(os.path.join(run_dir, summary_name), encoding="utf-8") as f:
+                    summary = json.load(f)
+            except (OSError, ValueError) as e:
+                return rc.SILENT_NAN, f"exit 0 but no readable {summary_name}: {e}", ""
+            bad = _non_finite_entries(summary)
+            if bad:
+                return rc.SILENT_NAN, "non-finite " + ", ".join(bad[:5]), ""
+        printed = _NON_FINITE_WORD.search(stderr_text)
+        if printed:
+            return rc.SILENT_NAN, f"printed {printed.group(0)!r}", ""
+        where = h5_check(run_dir) if h5_check else None
+        if where:
+            return rc.SILENT_NAN, f"non-finite {where}", ""
         return rc.STABLE, "", ""
     if diagnostic and exit_code in (1, 3):
         # A side stopped by its detector exits 1; its peer may then report the vanished session (3).

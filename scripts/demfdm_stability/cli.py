@@ -22,20 +22,28 @@ output in DIR: stability.csv (one row per run: knobs, class, exit codes, diagnos
 runs/NAME.log (the orchestrator's output).
 exit codes: 0 no run in a must-never class; 1 some run is; 2 usage error."""
 
-CSV_COLUMNS = ("name", "sweep", "baseline", "time_step_safety", "beyond_critical", "force_timestep", "wall_kn",
+CSV_COLUMNS = ("name", "sweep", "engine", "baseline", "time_step_safety", "beyond_critical", "force_timestep", "wall_kn",
                "ball_kn", "clay_young", "stiffness_ratio", "footing_velocity", "distortion", "target_settlement",
                "class", "detail", "exit_code", "dem_exit", "fdm_exit", "diagnostic", "wall_time_s", "cycles",
                "stress_total_Pa", "stress_column_Pa", "column_stress_vs_baseline")
 
 
-def knob_values(scenario):
+def knob_values(case, scenario):
     get = scenario_overrides.get
+    if case.engine != "coupled":
+        # Standalone: the engine's own safety factor; 1 is its critical step (DEM: dt_crit; FDM: the row-sum
+        # bound 2 sqrt(m / K)).
+        key, default = (sweep_plan.DEM_SAFETY, 0.8) if case.engine == "dem" else (sweep_plan.FDM_SAFETY, 0.5)
+        safety = get(scenario, key, default)
+        return {"engine": case.engine, "time_step_safety": safety, "beyond_critical": int(safety > 1.0),
+                "force_timestep": int(bool(get(scenario, sweep_plan.FORCE, False)))}
     safety = get(scenario, sweep_plan.SAFETY, sweep_plan.DEFAULTS[sweep_plan.SAFETY])
     wall_kn = get(scenario, sweep_plan.WALL_KN)
     young = get(scenario, sweep_plan.YOUNG)
     thickness = get(scenario, "dem.thickness", 1.0)
     ratio = wall_kn / (young * thickness) if wall_kn and young else ""
     return {
+        "engine": "coupled",
         "time_step_safety": safety,
         "beyond_critical": int(safety > sweep_plan.CRITICAL_SAFETY),
         "force_timestep": int(bool(get(scenario, sweep_plan.FORCE, sweep_plan.DEFAULTS[sweep_plan.FORCE]))),
@@ -102,8 +110,11 @@ def build_parser():
     p.add_argument("--only", metavar="SWEEP", action="append",
                    help="run only the cases of this sweep (repeatable; the baseline always runs)")
     p.add_argument("--plot-python", default="/usr/bin/python3", metavar="PYTHON",
-                   help="the Python with matplotlib that draws stability.png (default /usr/bin/python3)")
+                   help="the Python with matplotlib (and h5py, numpy) that draws stability.png and checks the "
+                        "runs' HDF5 files (default /usr/bin/python3)")
     p.add_argument("--no-plot", action="store_true", help="do not draw stability.png")
+    p.add_argument("--no-h5-check", action="store_true",
+                   help="do not look for NaN / Inf in the runs' HDF5 files (done with --plot-python's h5py)")
     return p
 
 
@@ -120,11 +131,12 @@ def main(argv, repo_root):
         cases = [c for c in cases if c.baseline or c.sweep in args.only]
     timeout_s = args.timeout if args.timeout is not None else (60.0 if args.quick else 300.0)
     os.makedirs(args.out, exist_ok=True)
-    demfdm = os.path.join(repo_root, "scripts", "demfdm")
+    check_python = None if args.no_h5_check else args.plot_python
+    setup = run_case.Setup(base, base_path, repo_root, args.bin_dir, timeout_s, check_python, knob_values)
     results = []
     start = time.monotonic()
     for k, case in enumerate(cases, 1):
-        r = run_case.run(case, base, base_path, args.out, demfdm, args.bin_dir, timeout_s, knob_values)
+        r = run_case.run(case, setup, args.out)
         results.append(r)
         note = f" [{r.detail}]" if r.detail else ""
         diag = f": {r.diagnostic}" if r.diagnostic else ""

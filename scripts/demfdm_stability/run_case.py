@@ -50,20 +50,73 @@ def _summary(run_dir):
         return {}
 
 
-def run(case, base_scenario, base_path, out_dir, demfdm, bin_dir, timeout_s, knob_values):
-    """Runs `case` in out_dir/runs/<name>; returns a CaseResult. `knob_values(scenario)` gives the CSV's knob
-    columns of the effective scenario."""
+class Setup:
+    """What every case needs: the coupled base scenario (parsed, and its path), the repository, the servers'
+    folder, the timeout, the Python that checks HDF5 files (None: not checked) and the knob columns."""
+
+    def __init__(self, base_scenario, base_path, repo_root, bin_dir, timeout_s, check_python, knob_values):
+        self.base_scenario = base_scenario
+        self.base_path = base_path
+        self.repo_root = repo_root
+        self.bin_dir = bin_dir or os.path.join(repo_root, "build", "bin")
+        self.timeout_s = timeout_s
+        self.check_python = check_python
+        self.knob_values = knob_values
+
+
+# HDF5 files each kind of run writes (all checked for NaN / Inf when a checker Python is given).
+H5_FILES = {"coupled": ("results.h5", "dem.h5", "fdm.h5"), "dem": ("dem.h5",), "fdm": ("fdm.h5",)}
+
+
+def _h5_checker(setup, engine):
+    if not setup.check_python:
+        return None
+    script = os.path.join(os.path.dirname(os.path.realpath(__file__)), "finite_check.py")
+
+    def check(run_dir):
+        files = [os.path.join(run_dir, f) for f in H5_FILES[engine] if os.path.exists(os.path.join(run_dir, f))]
+        if not files:
+            return None
+        try:
+            done = subprocess.run([setup.check_python, script, *files], capture_output=True, text=True,
+                                  timeout=120)
+        except (OSError, subprocess.TimeoutExpired):
+            return None  # no checker: summary.json and the printed output are all we look at
+        if done.returncode == 1:
+            return done.stdout.strip() or "values in an HDF5 file"
+        if done.returncode == 2:
+            return "(unreadable HDF5 output) " + done.stdout.strip()
+        return None
+
+    return check
+
+
+def _command(case, setup, scenario_path, run_dir):
+    if case.engine == "coupled":
+        return [os.path.join(setup.repo_root, "scripts", "demfdm"), "run", scenario_path, "--out", run_dir,
+                *ORCHESTRATOR_OPTIONS, "--bin-dir", setup.bin_dir]
+    server = os.path.join(setup.bin_dir, f"{case.engine}_server")
+    return [server, "run", scenario_path, "--out", run_dir] + (["--quiet"] if case.engine == "fdm" else [])
+
+
+def run(case, setup, out_dir):
+    """Runs `case` in out_dir/runs/<name>; returns a CaseResult."""
     runs = os.path.join(out_dir, "runs")
     os.makedirs(runs, exist_ok=True)
-    scenario = scenario_overrides.with_overrides(base_scenario, case.overrides)
+    if case.engine == "coupled":
+        base, base_path = setup.base_scenario, setup.base_path
+    else:
+        base_path = os.path.join(setup.repo_root, *case.scene)
+        base = scenario_overrides.load(base_path)
+    scenario = scenario_overrides.with_overrides(base, case.overrides)
     scenario_path = os.path.join(runs, f"{case.name}.toml")
     listed = ", ".join(f"{k} = {v!r}" for k, v in case.overrides.items()) or "none"
     scenario_overrides.write(scenario, scenario_path,
                              f"# stability map case {case.name}: {base_path} with {listed}\n\n")
     run_dir = os.path.join(runs, case.name)
-    command = [demfdm, "run", scenario_path, "--out", run_dir, *ORCHESTRATOR_OPTIONS]
-    if bin_dir:
-        command += ["--bin-dir", bin_dir]
+    os.makedirs(run_dir, exist_ok=True)
+    command = _command(case, setup, scenario_path, run_dir)
+    timeout_s = setup.timeout_s
     log_path = os.path.join(runs, f"{case.name}.log")
     start = time.monotonic()
     timed_out = False
@@ -79,11 +132,17 @@ def run(case, base_scenario, base_path, out_dir, demfdm, bin_dir, timeout_s, kno
     with open(log_path, encoding="utf-8", errors="replace") as f:
         output = f.read()
     code = process.returncode
-    run_class, detail, diagnostic = classify.classify(run_dir, code, timed_out, output)
-    dem_exit, fdm_exit = classify.side_exit_codes(run_dir)
-    summary = _summary(run_dir) if code == 0 else {}
-    return CaseResult(case, knob_values(scenario), run_class, detail, diagnostic, code, dem_exit, fdm_exit,
-                      wall_time, summary)
+    coupled = case.engine == "coupled"
+    run_class, detail, diagnostic = classify.classify(
+        run_dir, code, timed_out, output, summary_name="summary.json" if coupled else None,
+        logs=("dem.log", "fdm.log") if coupled else (), h5_check=_h5_checker(setup, case.engine))
+    if coupled:
+        dem_exit, fdm_exit = classify.side_exit_codes(run_dir)
+    else:
+        dem_exit, fdm_exit = (code, None) if case.engine == "dem" else (None, code)
+    summary = _summary(run_dir) if code == 0 and coupled else {}
+    return CaseResult(case, setup.knob_values(case, scenario), run_class, detail, diagnostic, code, dem_exit,
+                      fdm_exit, wall_time, summary)
 
 
 def finite_or_blank(value):

@@ -10,6 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 STYLE = {  # class: (colour, marker)
     "stable": ("tab:green", "o"),
@@ -30,6 +31,9 @@ PANELS = (
     ("loading rate", ("loading_rate", "baseline"), "footing_velocity", "loading.footing_velocity (m/s)", True),
     ("grid distortion", ("distortion", "baseline"), "distortion", "clay.grid.distortion", False),
     ("grid distortion, 45 % settlement", ("distortion_deep",), "distortion", "clay.grid.distortion", False),
+    ("DEM alone (biaxial test)", ("dem_alone",), "time_step_safety", "dem.safety_factor (1 = critical step)", True),
+    ("FDM alone (patch test, dynamic mode)", ("fdm_alone",), "time_step_safety",
+     "fdm.dynamic_safety (1 = row-sum bound)", True),
 )
 
 
@@ -41,7 +45,7 @@ def number(text):
     return value
 
 
-def scatter_by_class(ax, rows, x_of, y_of):
+def scatter_by_class(ax, rows, x_of, y_of, annotate=True):
     seen = set()
     for row in rows:
         x, y = x_of(row), y_of(row)
@@ -50,9 +54,20 @@ def scatter_by_class(ax, rows, x_of, y_of):
         colour, marker = STYLE.get(row["class"], ("magenta", "d"))
         label = row["class"] if row["class"] not in seen else None
         seen.add(row["class"])
-        ax.scatter([x], [y], c=colour, marker=marker, s=60, label=label, zorder=3,
-                   edgecolors="black" if row.get("baseline") == "1" else "none", linewidths=1.2)
+        edge = {"edgecolors": "black", "linewidths": 1.2} if row.get("baseline") == "1" else {}
+        ax.scatter([x], [y], c=colour, marker=marker, s=60, label=label, zorder=3, **edge)
+        if row["class"] != "stable" and row.get("detail") and annotate:
+            # Which detector stopped the run, or what refused it.
+            ax.annotate(row["detail"], (x, y), textcoords="offset points", xytext=(5, 4), fontsize=6.5,
+                        color=colour)
     return seen
+
+
+def plain_log_ticks(axis):
+    axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    # Minor labels at 2 and 5 x 10^k only, so a range within one decade still has numbers.
+    axis.set_minor_formatter(matplotlib.ticker.FuncFormatter(
+        lambda v, _: f"{v:g}" if v > 0 and round(v / 10.0 ** math.floor(math.log10(v))) in (2, 5) else ""))
 
 
 def main(argv):
@@ -77,7 +92,7 @@ def main(argv):
         ax = flat[k]
         k += 1
         classes |= scatter_by_class(ax, map_rows, lambda r: number(r["time_step_safety"]),
-                                    lambda r: number(r["stiffness_ratio"]))
+                                    lambda r: number(r["stiffness_ratio"]), annotate=False)
         ax.axvline(2.0, color="gray", linestyle="--", linewidth=1)
         ax.text(2.0, 1.0, " DEM critical\n estimate", transform=ax.get_xaxis_transform(), va="top", fontsize=8,
                 color="gray")
@@ -102,11 +117,14 @@ def main(argv):
         ax.axis("off")
     for ax in flat[:k]:
         ax.grid(True, which="major", alpha=0.3)
+        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+            if scale == "log":
+                plain_log_ticks(axis)
     handles = [plt.Line2D([], [], linestyle="none", marker=STYLE[c][1], color=STYLE[c][0], markersize=8, label=c)
                for c in STYLE if c in classes]
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), frameon=False)
     counts = ", ".join(f"{c} {sum(1 for r in rows if r['class'] == c)}" for c in STYLE if c in classes)
-    fig.suptitle(f"Stability map of the coupled unit cell ({len(rows)} runs: {counts}); black edge: baseline")
+    fig.suptitle(f"Stability map: coupled unit cell and engines alone ({len(rows)} runs: {counts}); black edge: baseline")
     fig.tight_layout(rect=(0, 0.05, 1, 0.96))
     fig.savefig(argv[1], dpi=110)
     return 0

@@ -28,20 +28,51 @@ DEFAULTS = {SAFETY: 0.8, FORCE: False, DISTORTION: 0.0}
 CRITICAL_SAFETY = 2.0
 
 
+# The standalone engines (`dem_server run`, `fdm_server run`) on scenes of scenarios/, made small and short:
+#   DEM: the servo-controlled biaxial test shrunk to about 120 disks and 1 % axial strain; dem.safety_factor is
+#        the automatic step's fraction of the critical step (above 1 only with dem.force_timestep = true).
+#   FDM: the patch test in dynamic mode; fdm.dynamic_safety is the fraction of 2 sqrt(m / K) (K the nodal
+#        stiffness row sum, an upper bound of the stiffness: 1 is still stable).
+DEM_SCENE = ("scenarios", "dem_biaxial.toml")
+DEM_SMALL = {"biaxial.width": 0.06, "biaxial.height": 0.12, "biaxial.max_axial_strain": 0.01}
+DEM_SAFETY = "dem.safety_factor"
+FDM_SCENE = ("scenarios", "fdm_patch.toml")
+FDM_DYNAMIC = {"fdm.time_step_mode": "dynamic"}
+FDM_SAFETY = "fdm.dynamic_safety"
+
+
 class Case:
-    def __init__(self, name, sweep, overrides, baseline=False):
+    """One run. engine "coupled": `scripts/demfdm run` on the base scenario; "dem" / "fdm": that server's
+    `run` on `scene` (a path under the repository)."""
+
+    def __init__(self, name, sweep, overrides, baseline=False, engine="coupled", scene=None):
         self.name = name
         self.sweep = sweep
         self.overrides = dict(overrides)
         self.baseline = baseline
+        self.engine = engine
+        self.scene = scene
 
 
-def _wall(kn):
-    return {WALL_KN: kn, WALL_KS: 0.5 * kn}
+def _dem_alone(safety, force=True):
+    overrides = {**DEM_SMALL, DEM_SAFETY: safety}
+    if force:
+        overrides[FORCE] = True
+    suffix = "" if force else "_guard"
+    return Case(f"dem_alone_safety{_g(safety)}{suffix}", "dem_alone", overrides, engine="dem", scene=DEM_SCENE)
+
+
+def _fdm_alone(safety):
+    return Case(f"fdm_alone_safety{_g(safety)}", "fdm_alone", {**FDM_DYNAMIC, FDM_SAFETY: safety}, engine="fdm",
+                scene=FDM_SCENE)
 
 
 def _g(value):
     return f"{value:g}".replace("+", "")
+
+
+def _wall(kn):
+    return {WALL_KN: kn, WALL_KS: 0.5 * kn}
 
 
 def quick_plan():
@@ -59,6 +90,10 @@ def quick_plan():
         Case("distortion_0.2", "distortion", {DISTORTION: 0.2}),
         Case("distortion_0.45", "distortion", {DISTORTION: 0.45}),
         Case("distortion_0.5", "distortion", {DISTORTION: 0.5}),
+        _dem_alone(0.8),
+        _dem_alone(10.0),
+        _fdm_alone(0.5),
+        _fdm_alone(10.0),
     ]
 
 
@@ -83,4 +118,9 @@ def full_plan():
         cases.append(Case(f"distortion_{_g(distortion)}_deep", "distortion_deep",
                           {DISTORTION: distortion, "loading.target_settlement": 0.045, VELOCITY: 1.0,
                            "dem.ball.kn": 1.0e9, "dem.ball.ks": 5.0e8, **_wall(1.0e9)}))
+    for safety in (0.2, 0.5, 0.8, 1.0, 1.5, 2.0, 3.0, 5.0, 10.0, 12.0):
+        cases.append(_dem_alone(safety))
+    cases.append(_dem_alone(1.5, force=False))  # refused by the scene reader without force_timestep
+    for safety in (0.2, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 10.0, 12.0):
+        cases.append(_fdm_alone(safety))
     return cases

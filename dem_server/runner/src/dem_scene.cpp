@@ -20,8 +20,14 @@ DemSceneCommon read_dem_common(const ScenarioTable& dem) {
   s.thickness = dem.real("thickness", 1.0, kPositive);
   s.local_damping = dem.real("local_damping", 0.7, RealRange::closed_open(0.0, 1.0));
   s.timestep = dem.real("timestep", 0.0, kNonNegative);
-  s.safety_factor = dem.real("safety_factor", 0.8, RealRange::open_closed(0.0, 1.0));
   s.force_timestep = dem.boolean("force_timestep", false);
+  // Above 1 the automatic step exceeds the critical one: only with force_timestep (stability studies,
+  // scripts/stability_map), where the instability detectors are expected to stop the run (exit 1).
+  s.safety_factor = dem.real("safety_factor", 0.8, RealRange::open_closed(0.0, 10.0));
+  if (s.safety_factor > 1.0 && !s.force_timestep) {
+    throw dem.error("safety_factor", fmt::format("= {} steps beyond the critical time step; allowed 0 < value <= 1, "
+                                                 "or up to 10 with 'dem.force_timestep' = true", s.safety_factor));
+  }
   s.max_overlap_ratio = dem.real("max_overlap_ratio", 0.1, RealRange::open_closed(0.0, 1.0));
   s.skin = dem.real("skin", 0.0, kNonNegative);
   s.features.rotation = dem.boolean("rotation", true);

@@ -176,7 +176,10 @@ FdmScene read_fdm_scene(const ScenarioTable& root) {
   s.strain_mode = f.string("strain_mode", "small", {"small", "large"}) == "small" ? fdm::StrainMode::small
                                                                                    : fdm::StrainMode::large;
   s.local_damping = f.real("local_damping", 0.8, RealRange::closed_open(0.0, 1.0));
-  s.dynamic_safety = f.real("dynamic_safety", 0.5, RealRange::open_closed(0.0, 1.0));
+  // Fraction of 2 sqrt(m / K) with K the nodal stiffness row sum (an upper bound of the stiffness, so 1 is
+  // still stable). Above 1 the step may exceed the critical one: allowed for stability studies
+  // (scripts/stability_map), where the instability detectors are expected to stop the run (exit 1).
+  s.dynamic_safety = f.real("dynamic_safety", 0.5, RealRange::open_closed(0.0, 10.0));
   s.gravity_y = -f.real("gravity", 0.0, RealRange::closed(0.0, 100.0));
 
   std::vector<std::function<void()>> after_stress;

@@ -1,0 +1,11 @@
+# The stability map (scripts/stability_map --quick) on the small coupled cell, and its run classifier.
+set(stability_env
+  DEMFDM_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+  DEMFDM_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+  DEMFDM_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR})
+foreach(suite QuickMap Classifier)
+  add_test(NAME stability.${suite}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/stability_map_test.py -v ${suite}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(stability.${suite} PROPERTIES ENVIRONMENT "${stability_env}" TIMEOUT 300)
+endforeach()
