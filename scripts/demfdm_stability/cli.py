@@ -25,7 +25,7 @@ exit codes: 0 no run in a must-never class; 1 some run is; 2 usage error."""
 CSV_COLUMNS = ("name", "sweep", "engine", "baseline", "time_step_safety", "beyond_critical", "force_timestep", "wall_kn",
                "ball_kn", "clay_young", "stiffness_ratio", "footing_velocity", "distortion", "target_settlement",
                "class", "detail", "exit_code", "dem_exit", "fdm_exit", "diagnostic", "wall_time_s", "cycles",
-               "stress_total_Pa", "stress_column_Pa", "column_stress_vs_baseline")
+               "stress_total_Pa", "stress_column_Pa", "stress_total_vs_baseline", "stress_column_vs_baseline")
 
 
 def knob_values(case, scenario):
@@ -57,10 +57,14 @@ def knob_values(case, scenario):
     }
 
 
-def _row(result, baseline_column_stress):
+def _relative(value, reference):
+    return f"{value / reference:.4f}" if value != "" and reference else ""
+
+
+def _row(result, baseline):
     s = result.summary
+    total = run_case.finite_or_blank(s.get("stress_total_Pa"))
     column = run_case.finite_or_blank(s.get("stress_column_Pa"))
-    relative = column / baseline_column_stress if column != "" and baseline_column_stress else ""
     return {
         "name": result.case.name, "sweep": result.case.sweep, "baseline": int(result.case.baseline),
         **result.knobs,
@@ -69,20 +73,24 @@ def _row(result, baseline_column_stress):
         "fdm_exit": "" if result.fdm_exit is None else result.fdm_exit,
         "diagnostic": result.diagnostic, "wall_time_s": f"{result.wall_time:.2f}",
         "cycles": run_case.finite_or_blank(s.get("cycles")),
-        "stress_total_Pa": run_case.finite_or_blank(s.get("stress_total_Pa")),
+        "stress_total_Pa": total,
         "stress_column_Pa": column,
-        "column_stress_vs_baseline": f"{relative:.4f}" if relative != "" else "",
+        # Footing stresses at the end against the baseline run's: how far a stable run's answer moved (the
+        # physics of a stiffer grain or a faster footing, or the error of a larger step).
+        "stress_total_vs_baseline": _relative(total, baseline.get("stress_total_Pa")),
+        "stress_column_vs_baseline": _relative(column, baseline.get("stress_column_Pa")),
     }
 
 
 def write_csv(path, results):
     baseline = next((r for r in results if r.case.baseline and r.run_class == run_classes.STABLE), None)
-    baseline_stress = run_case.finite_or_blank(baseline.summary.get("stress_column_Pa")) if baseline else ""
+    reference = {k: run_case.finite_or_blank(baseline.summary.get(k)) or None
+                 for k in ("stress_total_Pa", "stress_column_Pa")} if baseline else {}
     with open(path, "w", newline="", encoding="utf-8") as f:
         writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS)
         writer.writeheader()
         for r in results:
-            writer.writerow(_row(r, baseline_stress or None))
+            writer.writerow(_row(r, reference))
 
 
 def draw(csv_path, png_path, python):

@@ -57,15 +57,20 @@ def scatter_by_class(ax, rows, x_of, y_of, annotate=True):
         edge = {"edgecolors": "black", "linewidths": 1.2} if row.get("baseline") == "1" else {}
         ax.scatter([x], [y], c=colour, marker=marker, s=60, label=label, zorder=3, **edge)
         if row["class"] != "stable" and row.get("detail") and annotate:
-            # Which detector stopped the run, or what refused it.
-            ax.annotate(row["detail"], (x, y), textcoords="offset points", xytext=(5, 4), fontsize=6.5,
-                        color=colour)
+            # Which detector stopped the run, or what refused it (alternately above and below, so neighbours
+            # do not overwrite each other).
+            above = len(ax.texts) % 2 == 0
+            ax.annotate(row["detail"], (x, y), textcoords="offset points", xytext=(4, 5 if above else -10),
+                        fontsize=6.5, color=colour)
     return seen
 
 
-def plain_log_ticks(axis):
+def plain_log_ticks(axis, low, high):
     axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
-    # Minor labels at 2 and 5 x 10^k only, so a range within one decade still has numbers.
+    if high > 100.0 * low:
+        axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        return
+    # Minor labels at 2 and 5 x 10^k, so a range of about one decade still has numbers.
     axis.set_minor_formatter(matplotlib.ticker.FuncFormatter(
         lambda v, _: f"{v:g}" if v > 0 and round(v / 10.0 ** math.floor(math.log10(v))) in (2, 5) else ""))
 
@@ -93,6 +98,12 @@ def main(argv):
         k += 1
         classes |= scatter_by_class(ax, map_rows, lambda r: number(r["time_step_safety"]),
                                     lambda r: number(r["stiffness_ratio"]), annotate=False)
+        for r in map_rows:
+            # How far a stable run's final footing stress is from the baseline's (x 1.00 = the same).
+            ratio = number(r.get("stress_total_vs_baseline"))
+            if r["class"] == "stable" and math.isfinite(ratio) and abs(ratio - 1.0) > 0.05:
+                ax.annotate(f"x{ratio:.2f}", (number(r["time_step_safety"]), number(r["stiffness_ratio"])),
+                            textcoords="offset points", xytext=(-8, 7), fontsize=6, color="tab:green")
         ax.axvline(2.0, color="gray", linestyle="--", linewidth=1)
         ax.text(2.0, 1.0, " DEM critical\n estimate", transform=ax.get_xaxis_transform(), va="top", fontsize=8,
                 color="gray")
@@ -100,11 +111,15 @@ def main(argv):
         ax.set_yscale("log")
         ax.set_xlabel("coupling.time_step_safety (2 = DEM critical step)")
         ax.set_ylabel("dem.wall.kn / (clay E x 1 m)")
-        ax.set_title("time step x stiffness ratio")
+        ax.set_title("time step x stiffness ratio (xN: footing stress / baseline)", fontsize=10)
     for title, sweeps, column, label, log in panels:
         ax = flat[k]
         k += 1
         chosen = [r for r in rows if r["sweep"] in sweeps]
+        if column == "time_step_safety" and "time_step" in sweeps:
+            # The 2-D map's row at the baseline's stiffness ratio belongs to this sweep too.
+            base = [r["stiffness_ratio"] for r in rows if r.get("baseline") == "1"]
+            chosen += [r for r in map_rows if base and r["stiffness_ratio"] == base[0]]
         classes |= scatter_by_class(ax, chosen, lambda r, c=column: number(r[c]),
                                     lambda r: number(r["wall_time_s"]))
         if log:
@@ -117,9 +132,10 @@ def main(argv):
         ax.axis("off")
     for ax in flat[:k]:
         ax.grid(True, which="major", alpha=0.3)
-        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
-            if scale == "log":
-                plain_log_ticks(axis)
+        if ax.get_xscale() == "log":
+            plain_log_ticks(ax.xaxis, *ax.get_xlim())
+        if ax.get_yscale() == "log":
+            plain_log_ticks(ax.yaxis, *ax.get_ylim())
     handles = [plt.Line2D([], [], linestyle="none", marker=STYLE[c][1], color=STYLE[c][0], markersize=8, label=c)
                for c in STYLE if c in classes]
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), frameon=False)

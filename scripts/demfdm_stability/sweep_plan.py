@@ -92,6 +92,7 @@ def quick_plan():
         Case("distortion_0.5", "distortion", {DISTORTION: 0.5}),
         _dem_alone(0.8),
         _dem_alone(10.0),
+        _dem_alone(1.5, force=False),
         _fdm_alone(0.5),
         _fdm_alone(10.0),
     ]

@@ -93,7 +93,7 @@ TEST(grid_distortion, zero_keeps_the_regular_grid_and_bad_fractions_throw) {
   distort_interior_nodes(g, 0.0, 9);
   EXPECT_EQ(g.x, regular.grid.x);
   EXPECT_EQ(g.y, regular.grid.y);
-  for (double bad : {-0.1, 1.0, NAN}) EXPECT_THROW(distort_interior_nodes(g, bad, 1), std::invalid_argument) << bad;
+  for (double bad : {-0.1, 1.0, std::nan("")}) EXPECT_THROW(distort_interior_nodes(g, bad, 1), std::invalid_argument) << bad;
 }
 
 TEST(grid_distortion, rectangular_grid_matches_the_patch_test_distortion) {

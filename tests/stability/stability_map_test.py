@@ -65,7 +65,8 @@ class QuickMap(unittest.TestCase):
 
     def test_values_outside_the_allowed_ranges_are_refused_naming_the_key(self):
         expect = {"safety_12.0": "coupling.time_step_safety", "velocity_100": "loading.footing_velocity",
-                  "distortion_0.5": "clay.grid.distortion", "distortion_0.45": "clay.grid.distortion"}
+                  "distortion_0.5": "clay.grid.distortion", "distortion_0.45": "clay.grid.distortion",
+                  "dem_alone_safety1.5_guard": "dem.safety_factor"}
         by_name = {r["name"]: r for r in self.rows}
         for name, key in expect.items():
             with self.subTest(name=name):

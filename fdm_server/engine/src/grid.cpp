@@ -1,6 +1,7 @@
 #include "demfdm/fdm/grid.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +14,15 @@ Grid make_grid(std::vector<double> x, std::vector<double> y, std::vector<std::in
   validate_grid(grid);
   return grid;
 }
+
+namespace {
+// 6 significant digits: std::to_string's fixed 6 decimals print a folded small zone's area as -0.000000.
+std::string six_digits(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+}  // namespace
 
 void validate_grid(const Grid& grid) {
   if (grid.x.size() != grid.y.size()) {
@@ -53,7 +63,7 @@ void validate_grid(const Grid& grid) {
                                                     grid.y[zn[tri[1]]], grid.x[zn[tri[2]]], grid.y[zn[tri[2]]]);
       if (!(twice_area > 0.0)) {
         throw std::invalid_argument("grid: zone " + std::to_string(z) + " sub-triangle " + std::to_string(t) +
-                                    " has area " + std::to_string(0.5 * twice_area) +
+                                    " has area " + six_digits(0.5 * twice_area) +
                                     " m^2 <= 0 (nodes must be counter-clockwise and the zone convex)");
       }
     }
