@@ -27,18 +27,41 @@ class CaseResult:
         self.summary = summary
 
 
-def _end_group(process):
-    """SIGTERM to the run's own process group (the orchestrator and both servers), then SIGKILL."""
+def _end_group(process, run_dir):
+    """Ends a run that outlived its timeout: SIGTERM to the process group we started it in, then SIGKILL; then
+    SIGKILL to the servers the orchestrator started in sessions of their own, by the pids it recorded in
+    DIR/pids.json (they also get SIGTERM when the orchestrator dies, but a hung one may not act on it)."""
     for sig, wait_s in ((signal.SIGTERM, 15.0), (signal.SIGKILL, 5.0)):
         try:
             os.killpg(process.pid, sig)
         except ProcessLookupError:
-            return
+            break
         try:
             process.wait(timeout=wait_s)
-            return
+            break
         except subprocess.TimeoutExpired:
             continue
+    try:
+        with open(os.path.join(run_dir, "pids.json"), encoding="utf-8") as f:
+            pids = json.load(f)
+    except (OSError, ValueError):
+        return
+    for key, pid in (pids.items() if isinstance(pids, dict) else ()):
+        if key != "orchestrator" and isinstance(pid, int) and pid > 1 and _runs_in(pid, run_dir):
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+
+
+def _runs_in(pid, run_dir):
+    """True when process `pid` still is one of this run's servers (its command line names run_dir), so that a
+    recycled pid is never signalled."""
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            return os.fsencode(run_dir) in f.read()
+    except OSError:
+        return False
 
 
 def _summary(run_dir):
@@ -127,7 +150,7 @@ def run(case, setup, out_dir):
             process.wait(timeout=timeout_s)
         except subprocess.TimeoutExpired:
             timed_out = True
-            _end_group(process)
+            _end_group(process, run_dir)
     wall_time = time.monotonic() - start
     with open(log_path, encoding="utf-8", errors="replace") as f:
         output = f.read()

@@ -109,6 +109,7 @@ def main(argv):
                 color="gray")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        ax.margins(x=0.06, y=0.14)  # room for the labels of the top row
         ax.set_xlabel("coupling.time_step_safety (2 = DEM critical step)")
         ax.set_ylabel("dem.wall.kn / (clay E x 1 m)")
         ax.set_title("time step x stiffness ratio (xN: footing stress / baseline)", fontsize=10)

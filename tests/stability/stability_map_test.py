@@ -14,6 +14,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 SOURCE = os.environ["DEMFDM_SOURCE_DIR"]
@@ -21,7 +22,7 @@ BIN = os.environ.get("DEMFDM_BIN_DIR", os.path.join(SOURCE, "build", "bin"))
 WORK = os.environ.get("DEMFDM_WORK_DIR", os.getcwd())
 sys.path.insert(0, os.path.join(SOURCE, "scripts"))
 
-from demfdm_stability import classify, run_classes  # noqa: E402
+from demfdm_stability import classify, cli, run_case, run_classes, sweep_plan  # noqa: E402
 
 
 class QuickMap(unittest.TestCase):
@@ -137,6 +138,46 @@ class Classifier(unittest.TestCase):
                          run_classes.REFUSED)
         for c in (run_classes.FAILED, run_classes.SILENT_NAN, run_classes.CRASH, run_classes.HANG):
             self.assertIn(c, run_classes.MUST_NEVER)
+
+
+class Runner(unittest.TestCase):
+    """run_case.run on stand-in servers that hang, crash, print NaN or report an instability: the map's own
+    timeout, signal and output checks, which the real servers (rightly) never exercise."""
+
+    def setUp(self):
+        self.bin = tempfile.mkdtemp(dir=WORK)
+        self.out = tempfile.mkdtemp(dir=WORK)
+
+    def tearDown(self):
+        shutil.rmtree(self.bin, ignore_errors=True)
+        shutil.rmtree(self.out, ignore_errors=True)
+
+    def run_with(self, script, timeout_s=30.0):
+        path = os.path.join(self.bin, "dem_server")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write("#!/bin/sh\n" + script + "\n")
+        os.chmod(path, 0o755)
+        setup = run_case.Setup({}, "", SOURCE, self.bin, timeout_s, None, cli.knob_values)
+        case = next(c for c in sweep_plan.quick_plan() if c.engine == "dem")
+        return run_case.run(case, setup, self.out)
+
+    def test_a_run_past_the_timeout_is_a_hang_and_is_ended(self):
+        start = time.monotonic()
+        r = self.run_with("sleep 120", timeout_s=1.0)
+        self.assertEqual(r.run_class, run_classes.HANG)
+        self.assertLess(time.monotonic() - start, 30.0)
+
+    def test_a_signal_is_a_crash(self):
+        self.assertEqual(self.run_with("kill -SEGV $$").run_class, run_classes.CRASH)
+
+    def test_nan_printed_by_a_run_that_exits_0_is_a_silent_nan(self):
+        r = self.run_with('echo "biaxial: 118 balls, peak friction angle nan deg"')
+        self.assertEqual((r.run_class, r.exit_code), (run_classes.SILENT_NAN, 0))
+
+    def test_an_instability_diagnostic_is_a_detector_stop(self):
+        r = self.run_with('echo "error: instability at cycle 3: ball 24 overlap ratio 1.2 > 0.1" >&2; exit 1')
+        self.assertEqual((r.run_class, r.detail), (run_classes.DETECTOR, "overlap"))
+        self.assertEqual(r.dem_exit, 1)
 
 
 if __name__ == "__main__":
