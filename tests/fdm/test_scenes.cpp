@@ -114,6 +114,12 @@ TEST(scenes, errors_name_file_key_value_and_allowed) {
   std::string off_grid = text;
   off_grid.replace(off_grid.find("at = 2.0"), 8, "at = 2.5");
   expect_error(off_grid, "fdm.boundaries[2].at");
+  // A distortion that folds a zone (0.44 with seed 2 does on this grid; seed 7 at 0.3 does not) is refused
+  // naming the key, not left to fail later.
+  std::string folded = text;
+  folded.replace(folded.find("distortion = 0.3"), 16, "distortion = 0.44");
+  folded.replace(folded.find("distortion_seed = 7"), 19, "distortion_seed = 2");
+  expect_error(folded, "'fdm.grid.distortion' = 0.44");
 }
 
 }  // namespace

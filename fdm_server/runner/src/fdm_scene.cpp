@@ -5,6 +5,7 @@
 #include <functional>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
@@ -64,7 +65,12 @@ fdm::Grid read_grid(const ScenarioTable& fdm_table) {
     if (distortion > 0.0) {
       // Interior nodes moved by up to `distortion` of the neighbouring zone sizes (a distorted patch-test grid).
       fdm::distort_interior_nodes(grid, distortion, static_cast<std::uint64_t>(seed));
-      fdm::validate_grid(grid);
+      try {
+        fdm::validate_grid(grid);
+      } catch (const std::invalid_argument& e) {
+        fail(g, "distortion", number(distortion),
+             std::string("it folds the grid (") + e.what() + "); lower it or change 'distortion_seed'");
+      }
     }
     return grid;
   }
