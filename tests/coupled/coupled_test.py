@@ -167,11 +167,38 @@ class CoupledRun(unittest.TestCase):
         self.assertGreater(s["bytes_received"] - received_cycling, 0)
         self.assertLess(s["bytes_received"] - received_cycling, 300)
         # The DEM side counts the same bytes the other way round.
-        with open(os.path.join(self.out, "dem.log")) as f:
-            line = [l for l in f if l.startswith("dem side:")][-1].split()
-        self.assertEqual(int(line[2]), cycles)
-        self.assertEqual(int(line[4]), s["bytes_received"])
-        self.assertEqual(int(line[10]), s["bytes_sent"])
+        with open(os.path.join(self.out, "dem_summary.json")) as f:
+            d = json.load(f)
+        self.assertEqual(d["cycles"], cycles)
+        self.assertEqual(d["bytes_sent"], s["bytes_received"])
+        self.assertEqual(d["bytes_received"], s["bytes_sent"])
+    def test_quasi_static_check_by_the_inertial_number(self):
+        # I = (v / H) d sqrt(rho_s / p) (GDR MiDi 2004), recomputed here from the DEM history: v the footing
+        # speed, H the column's present height, d the gradation's mid diameter, p the plate pressure over b
+        # (checked from 1 kPa, past seating). The last row is left out: the footing's last step is shortened to
+        # land on the target settlement.
+        with open(os.path.join(self.out, "dem_summary.json")) as f:
+            s = json.load(f)
+        d = history(os.path.join(self.out, "dem.h5"))
+        r = history(os.path.join(self.out, "results.h5"))
+        with h5py.File(os.path.join(self.out, "results.h5"), "r") as f:
+            b = f["/geometry"].attrs["column_half_width"]
+            L = f["/geometry"].attrs["column_length"]
+        # Present height: the settlement at the DEM row's cycle, from the FDM history (rows on the same cycles).
+        H = L - np.interp(d["cycle"], r["cycle"], r["settlement"])
+        v, diameter, rho = 0.3, 2 * 0.625e-3, 2650.0  # small_cell.toml: footing_velocity, radii 0.5-0.75 mm
+        self.assertAlmostEqual(s["mean_grain_diameter_m"], diameter, places=15)
+        moving = d["inertial_number"] > 0.0
+        moving[-1] = False
+        self.assertGreater(np.count_nonzero(moving), 100, "the check ran while the footing moved")
+        pressure = np.abs(d["plate_reaction_y"]) / b
+        self.assertTrue(np.all(pressure[moving] >= 1e3))
+        expected = (v / H[moving]) * diameter * np.sqrt(rho / pressure[moving])
+        np.testing.assert_allclose(d["inertial_number"][moving], expected, rtol=1e-9)
+        self.assertEqual(s["max_inertial_number"], np.max(d["inertial_number"]))
+        # The verdict follows from the largest value (this cell is loaded fast, 3 strain/s, to be short: it may
+        # fail the check; FastLoading shows a clearly fast footing is flagged).
+        self.assertEqual(s["quasi_static"], s["max_inertial_number"] <= s["quasi_static_limit"])
 
     def test_other_transports_give_the_same_history(self):
         reference = history(os.path.join(self.out, "results.h5"))
@@ -217,6 +244,24 @@ class ConcurrentRun(CoupledRun):
         self.assertEqual(p.returncode, 0, p.stderr[-3000:])
         h = history(os.path.join(out, "results.h5"))
         self.assertAlmostEqual(h["settlement"][-1], 0.002, places=12)
+
+
+class FastLoading(unittest.TestCase):
+    def test_a_fast_footing_is_reported_not_quasi_static(self):
+        # 5 m/s on the small cell: the column's inertial number passes 1e-3 before the overlap detector stops
+        # the run; both verdicts must reach the user.
+        with open(SCENE) as f:
+            text = f.read()
+        self.assertIn("footing_velocity = 0.3", text)
+        scene = os.path.join(WORK, "fast_cell.toml")
+        with open(scene, "w") as f:
+            f.write(text.replace("footing_velocity = 0.3", "footing_velocity = 5.0"))
+        p, out = run_cell("fast", scene=scene)
+        with open(os.path.join(out, "dem_summary.json")) as f:
+            s = json.load(f)
+        self.assertFalse(s["quasi_static"])
+        self.assertGreater(s["max_inertial_number"], s["quasi_static_limit"])
+        self.assertIn("NOT quasi-static", p.stdout + p.stderr)
 
 
 class SwappedSide(unittest.TestCase):

@@ -5,9 +5,11 @@
 #include <functional>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
+#include "demfdm/fdm/grid_distortion.hpp"
 #include "demfdm/fdm/grid_generation.hpp"
 #include "demfdm/fdm/initial_stress.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
@@ -62,21 +64,13 @@ fdm::Grid read_grid(const ScenarioTable& fdm_table) {
     const auto seed = g.integer("distortion_seed", 1, IntegerRange::at_least(0));
     if (distortion > 0.0) {
       // Interior nodes moved by up to `distortion` of the neighbouring zone sizes (a distorted patch-test grid).
-      std::uint64_t state = static_cast<std::uint64_t>(seed);
-      auto next = [&] {
-        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-        return static_cast<double>(state >> 11) * (2.0 / 9007199254740992.0) - 1.0;
-      };
-      const std::size_t nx1 = x.size();
-      for (std::size_t j = 1; j + 1 < y.size(); ++j) {
-        for (std::size_t i = 1; i + 1 < nx1; ++i) {
-          const double hx = std::min(x[i] - x[i - 1], x[i + 1] - x[i]);
-          const double hy = std::min(y[j] - y[j - 1], y[j + 1] - y[j]);
-          grid.x[j * nx1 + i] += distortion * hx * next();
-          grid.y[j * nx1 + i] += distortion * hy * next();
-        }
+      fdm::distort_interior_nodes(grid, distortion, static_cast<std::uint64_t>(seed));
+      try {
+        fdm::validate_grid(grid);
+      } catch (const std::invalid_argument& e) {
+        fail(g, "distortion", number(distortion),
+             std::string("it folds the grid (") + e.what() + "); lower it or change 'distortion_seed'");
       }
-      fdm::validate_grid(grid);
     }
     return grid;
   }
@@ -188,7 +182,10 @@ FdmScene read_fdm_scene(const ScenarioTable& root) {
   s.strain_mode = f.string("strain_mode", "small", {"small", "large"}) == "small" ? fdm::StrainMode::small
                                                                                    : fdm::StrainMode::large;
   s.local_damping = f.real("local_damping", 0.8, RealRange::closed_open(0.0, 1.0));
-  s.dynamic_safety = f.real("dynamic_safety", 0.5, RealRange::open_closed(0.0, 1.0));
+  // Fraction of 2 sqrt(m / K) with K the nodal stiffness row sum (an upper bound of the stiffness, so 1 is
+  // still stable). Above 1 the step may exceed the critical one: allowed for stability studies
+  // (scripts/stability_map), where the instability detectors are expected to stop the run (exit 1).
+  s.dynamic_safety = f.real("dynamic_safety", 0.5, RealRange::open_closed(0.0, 10.0));
   s.gravity_y = -f.real("gravity", 0.0, RealRange::closed(0.0, 100.0));
 
   std::vector<std::function<void()>> after_stress;

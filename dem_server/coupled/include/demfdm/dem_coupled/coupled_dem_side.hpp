@@ -55,6 +55,9 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   protocol::CheckpointAck write_checkpoint(const protocol::CheckpointRequest& request) override;
   void write_snapshot(const protocol::SnapshotRequest& request) override;
   void finish(protocol::ShutdownReason reason) override;
+  // After an orderly session: what the channel carried over `cycles` cycles, added to dem_summary.json
+  // (finish() writes it before the last frame, SHUTDOWN_ACK, has gone out).
+  void record_traffic(const protocol::ChannelTraffic& traffic, std::uint64_t cycles);
 
  private:
   void make_output();
@@ -70,6 +73,18 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   bool stiffness_ = false;
   std::vector<double> stiffness_floor_;  // per node: the wall-contact stiffness of a fully covered wall
   double wall_fx_ = 0.0, wall_fy_ = 0.0;
+  // Quasi-static check (inertial_number.hpp): the footing's strain rate on the column, from the plate nodes'
+  // velocity over the column's present height, against the plate pressure and the grains' mean size.
+  void write_dem_summary() const;
+  std::string traffic_text() const;
+  void track_inertial_number(std::uint64_t cycle, const protocol::CycleVelocities& in, double plate_force_y);
+  std::vector<std::uint32_t> plate_nodes_;
+  double plate_width_ = 0.0, mean_diameter_ = 0.0;
+  double inertial_number_ = 0.0, max_inertial_number_ = 0.0;
+  std::uint64_t max_inertial_number_cycle_ = 0;
+  bool warned_rate_ = false;
+  std::optional<protocol::ChannelTraffic> traffic_;
+  std::uint64_t session_cycles_ = 0;
   bool finished_ = false;
   bool resume_ = false;
   std::uint64_t cycle_offset_ = 0;  // cycles before this session (a resumed run)
