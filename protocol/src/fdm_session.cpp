@@ -56,7 +56,9 @@ std::string capability_names(std::uint64_t bits) {
   for (const auto& [bit, name] : kNames) {
     if (bits & bit) text += (text.empty() ? "" : ", ") + std::string(name);
   }
-  if (bits & ~capability::kAllKnown) text += fmt::format("{}0x{:x}", text.empty() ? "" : ", ", bits & ~capability::kAllKnown);
+  if (const std::uint64_t unknown = bits & ~capability::kAllKnown) {
+    text += fmt::format("{}0x{:x}", text.empty() ? "" : ", ", unknown);
+  }
   return text;
 }
 

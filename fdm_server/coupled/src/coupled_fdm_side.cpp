@@ -191,7 +191,9 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
     if (loads.valid && loads.cycle == cycle - exchange_lag_) {
       if (exchange_lag_ == 2) split_loads(loads.reply, loads);
       fdm::add_interface_forces(m, load_nodes_, loads.fx, loads.fy);
-      if (!loads.stiffness_nodes.empty()) fdm::set_interface_stiffness(m, loads.stiffness_nodes, loads.stiffness_values);
+      if (!loads.stiffness_nodes.empty()) {
+        fdm::set_interface_stiffness(m, loads.stiffness_nodes, loads.stiffness_values);
+      }
     }
   }
   fdm::step_coupled(m, dt_);
@@ -339,7 +341,8 @@ void CoupledFdmSide::maybe_progress(std::uint64_t cycle, bool force) {
   std::printf(
       "{\"event\": \"progress\", \"cycle\": %llu, \"settlement\": %.9g, \"target\": %.9g, \"stress_total\": %.9g, "
       "\"loading\": %s}\n",
-      static_cast<unsigned long long>(cycle), last_row_.settlement, scene_.loading.target_settlement, last_row_.stress_total,
+      static_cast<unsigned long long>(cycle), last_row_.settlement, scene_.loading.target_settlement,
+      last_row_.stress_total,
       loading_ ? "true" : "false");
   std::fflush(stdout);
 }

@@ -114,8 +114,8 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
   s.loading.hold_cycles = loading.integer("hold_cycles", 0, IntegerRange::closed(0, 100'000'000));
 
   if (const auto c = root.optional_table("coupling")) {
-    s.coupling.mode =
-        c->string("mode", "serial", {"serial", "concurrent"}) == "concurrent" ? CouplingMode::concurrent : CouplingMode::serial;
+    s.coupling.mode = c->string("mode", "serial", {"serial", "concurrent"}) == "concurrent" ? CouplingMode::concurrent
+                                                                                          : CouplingMode::serial;
     s.coupling.time_step = c->real("time_step", 0.0, RealRange::non_negative());
     // Fraction of the step the DEM side reports (half its critical step). Above 2 the step exceeds the DEM's
     // critical step: allowed for stability studies (scripts/stability_map), where the servers' instability
