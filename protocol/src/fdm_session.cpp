@@ -32,9 +32,10 @@ void check_cycle(std::uint64_t got, std::uint64_t expected, const char* what) {
 }
 
 // Largest CYCLE_VELOCITIES / CYCLE_FORCES frame for which the concurrent exchange sends the next request
-// before reading the reply (both frames then in flight at once): 4 KiB is within every stream socket's
-// buffer and Open MPI's smallest eager limit (shared memory), so neither send waits for the peer's receive.
-constexpr std::size_t kPipelinedFrameLimit = 4096;
+// before reading the reply (both frames then in flight at once): 3 KiB is far within every stream socket's
+// buffer and, with room for MPI's own header, within Open MPI's smallest eager limit (4 KiB, shared memory),
+// so neither send waits for the peer's receive.
+constexpr std::size_t kPipelinedFrameLimit = 3072;
 
 // The larger of the two per-cycle frames of this interface at their largest (positions, node stiffness
 // included), by the sizes of SPEC.md sections 5.6 and 5.7.

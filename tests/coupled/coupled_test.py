@@ -233,6 +233,25 @@ class ConcurrentRun(CoupledRun):
         self.assertLess(rms, 0.05)
         self.assertGreater(np.max(np.abs(qb - qa)), 0.0, "concurrent mode ran the serial exchange")
 
+    def test_frames_over_3_kib_wait_for_the_reply(self):
+        # 100 zones along the column: CYCLE_FORCES is 3.4 kB, over the size up to which the FDM side sends the
+        # next request before reading the reply, so here it reads first. Over MPI that order is what keeps two
+        # blocking sends (rendezvous) from waiting for each other; the history is the same over both transports.
+        with open(SCENE) as f:
+            text = f.read()
+        self.assertIn("zones_along_column = 16", text)
+        scene = concurrent_scene(text.replace("zones_along_column = 16", "zones_along_column = 100"),
+                                 "concurrent_fine_cell.toml")
+        runs = {}
+        for transport in ("unix", "mpi"):
+            p, out = run_cell(f"concurrent_fine_{transport}", "--transport", transport, scene=scene)
+            self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+            with open(os.path.join(out, "summary.json")) as f:
+                self.assertGreater(json.load(f)["bytes_received_per_cycle"], 3072)
+            runs[transport] = history(os.path.join(out, "results.h5"))
+        for k in runs["unix"]:
+            np.testing.assert_array_equal(runs["unix"][k], runs["mpi"][k], err_msg=k)
+
     def test_refused_when_the_dem_side_does_not_accept_it(self):
         p, out = run_cell("concurrent_refused", "--dem-cmd", os.path.join(BIN, "mock_dem") + " --no-concurrent",
                           scene=self.scene())
