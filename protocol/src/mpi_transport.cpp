@@ -114,8 +114,30 @@ std::unique_ptr<MpiTransport> open_mpi_transport(const Address& address, const T
   return std::make_unique<MpiTransport>(peer, kTagBase + index, options, Address::mpi(peer).to_string());
 }
 
-MpiTransport::MpiTransport(int peer_rank, int tag, const TransportOptions& options, std::string description)
-    : peer_rank_(peer_rank), tag_(tag), options_(options), description_(std::move(description)) {}
+std::unique_ptr<MpiTransport> open_mpi_pair_transport(MPI_Comm pair, int session, const TransportOptions& options) {
+  int size = 0, rank = 0;
+  MPI_Comm_size(pair, &size);
+  MPI_Comm_rank(pair, &rank);
+  if (size != 2) {
+    throw AddressError(fmt::format("a pair transport needs a communicator of 2 ranks, this one has {}", size));
+  }
+  int* tag_upper_bound = nullptr;
+  int found = 0;
+  MPI_Comm_get_attr(MPI_COMM_WORLD, MPI_TAG_UB, &tag_upper_bound, &found);  // the same bound for every communicator
+  if (session < 0 || !found || kTagBase + session > *tag_upper_bound) {
+    throw ProtocolError(ErrorCode::kInternal, fmt::format("session {} of a pair: out of MPI tags", session));
+  }
+  return std::make_unique<MpiTransport>(1 - rank, kTagBase + session, options,
+                                        fmt::format("mpi pair rank {} (session {})", 1 - rank, session), pair);
+}
+
+MpiTransport::MpiTransport(int peer_rank, int tag, const TransportOptions& options, std::string description,
+                           MPI_Comm communicator)
+    : peer_rank_(peer_rank),
+      tag_(tag),
+      communicator_(communicator),
+      options_(options),
+      description_(std::move(description)) {}
 
 MpiTransport::~MpiTransport() {
   try {
@@ -129,7 +151,7 @@ std::string MpiTransport::describe() const { return description_; }
 
 void MpiTransport::send_bytes(const std::byte* data, std::size_t size) {
   MPI_Request request = MPI_REQUEST_NULL;
-  MPI_Isend(data, static_cast<int>(size), MPI_BYTE, peer_rank_, tag_, MPI_COMM_WORLD, &request);
+  MPI_Isend(data, static_cast<int>(size), MPI_BYTE, peer_rank_, tag_, communicator_, &request);
   const auto deadline = Clock::now() + options_.send_timeout;
   PollPause pause;
   while (true) {
@@ -166,7 +188,7 @@ void MpiTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::mil
   PollPause pause;
   while (true) {
     int arrived = 0;
-    MPI_Iprobe(peer_rank_, tag_, MPI_COMM_WORLD, &arrived, &status);
+    MPI_Iprobe(peer_rank_, tag_, communicator_, &arrived, &status);
     if (arrived) break;
     if (Clock::now() >= deadline) {
       throw ProtocolError(ErrorCode::kTimeout,
@@ -181,7 +203,7 @@ void MpiTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::mil
   if (size < kHeaderBytes) {
     // Small enough for a stack buffer: take the message off the queue, then report it.
     std::array<std::byte, kHeaderBytes> scratch{};
-    MPI_Recv(scratch.data(), count, MPI_BYTE, peer_rank_, tag_, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    MPI_Recv(scratch.data(), count, MPI_BYTE, peer_rank_, tag_, communicator_, MPI_STATUS_IGNORE);
     if (size == 0) {
       peer_closed_ = true;
       fail_receive(ErrorCode::kPeerClosed, fmt::format("{}: peer closed the connection", description_),
@@ -200,7 +222,7 @@ void MpiTransport::receive_frame(std::vector<std::byte>& frame, std::chrono::mil
                  ProtocolError::kNoCycle);
   }
   frame.resize(size);
-  MPI_Recv(frame.data(), count, MPI_BYTE, peer_rank_, tag_, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(frame.data(), count, MPI_BYTE, peer_rank_, tag_, communicator_, MPI_STATUS_IGNORE);
 
   FrameHeader header;
   try {

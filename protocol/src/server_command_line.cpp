@@ -46,7 +46,8 @@ void ensure_out_dir(const std::string& dir) {
   if (ec) throw UsageError(fmt::format("cannot create output directory '{}': {}", dir, ec.message()));
 }
 
-std::unique_ptr<Channel> open_channel(const ServerOptions& o) {
+std::unique_ptr<Channel> open_channel(const ServerOptions& o, const TransportOpener& open_transport) {
+  if (open_transport) return std::make_unique<Channel>(open_transport(), o.io_timeout());
   if (o.listen.empty() == o.connect.empty()) {
     throw UsageError("give exactly one of --listen ADDR or --connect ADDR");
   }
@@ -102,10 +103,11 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
-int run_server_session(const ServerOptions& options, const std::function<void(Channel&)>& session) {
+int run_server_session(const ServerOptions& options, const std::function<void(Channel&)>& session,
+                       const TransportOpener& open_transport) {
   std::unique_ptr<Channel> channel;
   try {
-    channel = open_channel(options);
+    channel = open_channel(options, open_transport);
     session(*channel);
     return kExitSuccess;
   } catch (const UsageError& e) {

@@ -9,7 +9,7 @@ import subprocess
 import sys
 import tempfile
 
-from . import coupled_run, scenario_file, server_validation
+from . import coupled_run, scenario_file, server_validation, sweep
 from .console import Console
 from .errors import EXIT_MEANINGS, EXIT_OK, EXIT_RUNTIME_FAILURE, EXIT_USAGE_ERROR, OrchestratorError
 from .progress_display import ProgressDisplay
@@ -33,6 +33,8 @@ subcommands:
                                   scenarios/stone_column_unit_cell.toml of this repository)
   resume DIR                      restart both sides from their last checkpoint in DIR (each gets --resume)
   validate SCENARIO.toml          only check the scenario (TOML syntax, [quick] keys, each server's checks)
+  sweep SWEEP.toml --out DIR      variants of a scenario, several coupled runs at once over Open MPI
+                                  (--np N here, or mpirun -np N scripts/demfdm sweep ...): DIR/sweep.csv
   Each has its own --help.
 
 what lands in DIR:
@@ -104,7 +106,7 @@ def _add_launch_options(p, defaults_from_run=False):
 def build_parser(repo_root):
     parser = argparse.ArgumentParser(prog="demfdm", description=DESCRIPTION, epilog=EPILOG,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = parser.add_subparsers(dest="command", metavar="{run,resume,validate}")
+    sub = parser.add_subparsers(dest="command", metavar="{run,resume,validate,sweep}")
 
     run = sub.add_parser("run", help="validate a scenario and run both sides",
                          formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -134,6 +136,23 @@ def build_parser(repo_root):
     validate.add_argument("scenario", metavar="SCENARIO.toml")
     validate.add_argument("--quick", action="store_true", help="also check the scenario with [quick] applied")
     _add_side_options(validate, repo_root)
+
+    sweeping = sub.add_parser("sweep", help="run the variants of a sweep file, N/2 coupled runs at a time",
+                              formatter_class=argparse.RawDescriptionHelpFormatter,
+                              description=sweep.__doc__.partition("\n\n")[2])
+    sweeping.add_argument("sweep", metavar="SWEEP.toml", help="sweep file (base scenario, variants)")
+    sweeping.add_argument("--out", required=True, metavar="DIR", help="output directory (created if needed)")
+    sweeping.add_argument("--np", type=int, default=2, metavar="N",
+                          help="MPI ranks when this script starts mpirun itself (even; N/2 variants at a time; "
+                               "default 2); ignored under mpirun, whose -np counts")
+    sweeping.add_argument("--io-timeout", type=_io_timeout, default=None, metavar="S",
+                          help="seconds a silent peer is tolerated by each side (default: the sweep file's "
+                               f"io_timeout, else {DEFAULT_IO_TIMEOUT_S:g})")
+    sweeping.add_argument("--bin-dir", metavar="DIR",
+                          help="where dem_server, fdm_server and demfdm_sweep are (default: build/bin of this "
+                               "repository)")
+    sweeping.add_argument("--no-plots", action="store_true",
+                          help="do not draw DIR/sweep_load_settlement.png (scripts/plot_sweep DIR)")
     return parser
 
 
@@ -435,7 +454,8 @@ def main(argv, repo_root):
         parser.print_help(sys.stderr)
         return EXIT_USAGE_ERROR
     console = Console()
-    handlers = {"run": command_run, "resume": command_resume, "validate": command_validate}
+    handlers = {"run": command_run, "resume": command_resume, "validate": command_validate,
+                "sweep": sweep.command_sweep}
     try:
         return handlers[args.command](args, repo_root, console)
     except OrchestratorError as e:

@@ -46,6 +46,12 @@ def _flatten(table, prefix=()):
             yield path, value
 
 
+def dotted_overrides(table):
+    """A table of overrides (quoted dotted keys, or nested tables naming the same keys) as a list of
+    (key path, value)."""
+    return list(_flatten(table))
+
+
 def quick_overrides(scenario, source):
     """The [quick] overrides as a list of (key path, value); empty when the scenario has none."""
     table = scenario.get(QUICK_TABLE)
@@ -56,9 +62,10 @@ def quick_overrides(scenario, source):
     return list(_flatten(table))
 
 
-def apply_overrides(scenario, overrides, source):
+def apply_overrides(scenario, overrides, source, what="[quick]"):
     """A copy of the scenario without its [quick] table and with every override applied. Keys that are not in the
-    scenario, or that name a table, are an OrchestratorError (exit 2) listing all of them."""
+    scenario, or that name a table, are an OrchestratorError (exit 2) listing all of them; `what` says whose
+    keys they are in the message."""
     result = _deep_copy({k: v for k, v in scenario.items() if k != QUICK_TABLE})
     unknown, tables = [], []
     for path, value in overrides:
@@ -76,9 +83,9 @@ def apply_overrides(scenario, overrides, source):
             node[path[-1]] = value
     problems = []
     if unknown:
-        problems.append("[quick] key(s) not in the scenario: " + ", ".join(f"'{k}'" for k in unknown))
+        problems.append(f"{what} key(s) not in the scenario: " + ", ".join(f"'{k}'" for k in unknown))
     if tables:
-        problems.append("[quick] key(s) naming a whole table (name its values instead): " +
+        problems.append(f"{what} key(s) naming a whole table (name its values instead): " +
                         ", ".join(f"'{k}'" for k in tables))
     if problems:
         raise OrchestratorError(f"scenario error: {source}: " + "; ".join(problems))

@@ -328,7 +328,7 @@ void CoupledDemSide::finish(protocol::ShutdownReason) {
   output_->flush();
 }
 
-int serve_coupled(const protocol::ServerOptions& options) {
+int serve_coupled(const protocol::ServerOptions& options, const protocol::TransportOpener& open_transport) {
   // The FDM side drives the session and ends it, also on Ctrl-C: the DEM side waits for its SHUTDOWN.
   std::signal(SIGINT, SIG_IGN);
   std::optional<ScenarioTable> root;
@@ -352,7 +352,7 @@ int serve_coupled(const protocol::ServerOptions& options) {
   CoupledDemSide side(*scene, *root, options.out_dir, options.resume);
   const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
     protocol::serve_dem_session(channel, side, policy);
-  });
+  }, open_transport);
   try {
     side.finish(protocol::ShutdownReason::kFailureElsewhere);
   } catch (const std::exception&) {

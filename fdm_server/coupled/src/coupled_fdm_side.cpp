@@ -366,7 +366,8 @@ void CoupledFdmSide::finish(protocol::ShutdownReason reason) {
   if (!side_nodes_.empty()) results_->interface_profile(snapshots_written_++, settlement_, cycles_, side_x(), side_y());
   grid_output_->snapshot(cell_.model);
   grid_file_->flush();
-  results_->write_summary(summarize(completion));
+  written_summary_ = summarize(completion);
+  results_->write_summary(*written_summary_);
   maybe_progress(cycles_, true);
   if (options_.progress_lines) {
     std::printf("{\"event\": \"done\", \"cycle\": %llu, \"settlement\": %.9g, \"completion\": \"%s\"}\n",

@@ -24,7 +24,10 @@ ScenarioTable load_scene(const std::string& path) {
 
 }  // namespace
 
-int serve_coupled(const protocol::ServerOptions& options) {
+int serve_coupled(const protocol::ServerOptions& options) { return serve_coupled_session(options, {}).exit_code; }
+
+CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
+                                         const protocol::TransportOpener& open_transport) {
   // Read and check everything that can be wrong before connecting: a bad scene is exit 2, not a peer error.
   std::optional<ScenarioTable> root;
   std::optional<UnitCellScene> scene;
@@ -39,10 +42,10 @@ int serve_coupled(const protocol::ServerOptions& options) {
     protocol::ensure_out_dir(options.out_dir);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
-    return kExitUsageError;
+    return {kExitUsageError, std::nullopt};
   } catch (const protocol::UsageError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitUsageError;
+    return {kExitUsageError, std::nullopt};
   }
   session.software = fmt::format("fdm_server ({})", code_version());
   install_stop_signal_handlers();
@@ -52,14 +55,14 @@ int serve_coupled(const protocol::ServerOptions& options) {
                                             CoupledFdmSide::Options{options.out_dir, true, options.resume});
   } catch (const protocol::UsageError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitUsageError;
+    return {kExitUsageError, std::nullopt};
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitRuntimeFailure;
+    return {kExitRuntimeFailure, std::nullopt};
   }
   const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
     protocol::drive_fdm_session(channel, *side, session);
-  });
+  }, open_transport);
   if (code != kExitSuccess) {
     // Keep what was computed: the history is flushed, and the summary says how the run ended.
     try {
@@ -67,7 +70,7 @@ int serve_coupled(const protocol::ServerOptions& options) {
     } catch (const std::exception&) {
     }
   }
-  return code;
+  return {code, side->written_summary()};
 }
 
 int validate_unit_cell_scene(const std::string& path) {

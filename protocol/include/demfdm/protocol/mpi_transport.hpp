@@ -1,4 +1,6 @@
 #pragma once
+#include <mpi.h>
+
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -10,8 +12,9 @@
 
 namespace demfdm::protocol {
 
-// Frames as MPI messages between two ranks of MPI_COMM_WORLD, for an MPMD job
-// (`mpirun -np 1 dem_server ... : -np 1 fdm_server ...`). One frame is one MPI_BYTE message; a message of
+// Frames as MPI messages between two ranks of a communicator: MPI_COMM_WORLD for an MPMD job
+// (`mpirun -np 1 dem_server ... : -np 1 fdm_server ...`), or the two-rank communicator of one pair of a sweep
+// (demfdm_sweep, which splits the world into pairs). One frame is one MPI_BYTE message; a message of
 // zero bytes means "closed" (a real frame has at least a header). Each transport a process opens to a peer
 // uses its own tag, counted from the first transport on, so frames of an earlier, closed transport cannot
 // leak into a later one; both sides must open their transports in the same order.
@@ -21,7 +24,9 @@ namespace demfdm::protocol {
 // has no receive with a time-out): busy for the first millisecond, then sleeps of at most 100 us.
 class MpiTransport final : public Transport {
  public:
-  MpiTransport(int peer_rank, int tag, const TransportOptions& options, std::string description);
+  // `peer_rank` is a rank of `communicator`.
+  MpiTransport(int peer_rank, int tag, const TransportOptions& options, std::string description,
+               MPI_Comm communicator = MPI_COMM_WORLD);
   ~MpiTransport() override;
 
   void send_frame(std::span<const std::byte> frame) override;
@@ -39,6 +44,7 @@ class MpiTransport final : public Transport {
 
   int peer_rank_;
   int tag_;
+  MPI_Comm communicator_;
   TransportOptions options_;
   std::string description_;
   std::optional<ProtocolError> receive_failure_;
@@ -52,5 +58,12 @@ int ensure_mpi_initialized();
 // Opens the transport for `mpi://` (the other rank of a 2-rank world) or `mpi://RANK`. Throws AddressError
 // when the world does not fit (e.g. started without mpirun, or the rank is out of range or our own).
 std::unique_ptr<MpiTransport> open_mpi_transport(const Address& address, const TransportOptions& options = {});
+
+// The transport to the other rank of a two-rank communicator (one pair of a sweep), for the session numbered
+// `session` (0, 1, ...): its tag is the session's own, so both ranks agree on it even when one of them
+// skipped an earlier session, and no frame of an earlier session can reach a later one. MPI must be
+// initialised. Throws AddressError when the communicator does not have two ranks, ProtocolError when the
+// session number is beyond the MPI tags.
+std::unique_ptr<MpiTransport> open_mpi_pair_transport(MPI_Comm pair, int session, const TransportOptions& options = {});
 
 }  // namespace demfdm::protocol

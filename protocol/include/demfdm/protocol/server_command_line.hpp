@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -43,9 +44,14 @@ std::string read_token(const std::string& path);
 // Creates --out DIR (and parents) if missing; throws UsageError naming the directory when it cannot.
 void ensure_out_dir(const std::string& dir);
 
+// Opens the transport of one coupled session when the caller has it at hand already (demfdm_sweep: the MPI
+// transport of a pair communicator) instead of the --listen/--connect address of the options.
+using TransportOpener = std::function<std::unique_ptr<Transport>()>;
+
 // Listens (accepting one peer within the I/O timeout) or connects (retrying until the timeout), per the
-// options. Throws UsageError when neither or both of --listen/--connect are given or the address is bad.
-std::unique_ptr<Channel> open_channel(const ServerOptions& options);
+// options; or, given `open_transport`, takes the transport it returns (--listen/--connect are then ignored).
+// Throws UsageError when neither or both of --listen/--connect are given or the address is bad.
+std::unique_ptr<Channel> open_channel(const ServerOptions& options, const TransportOpener& open_transport = {});
 
 // The one stderr line for a protocol fault: "error: <what>" (with " at cycle N" when the message does not
 // already name the cycle).
@@ -56,8 +62,6 @@ std::string protocol_error_line(const ProtocolError& error);
 int report_protocol_failure(Channel* channel, const ProtocolError& error) noexcept;
 
 }  // namespace demfdm::protocol
-
-#include <functional>
 
 namespace demfdm::protocol {
 
@@ -72,6 +76,8 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 //     peer and an `error:` line to stderr);
 //   2 a usage error (UsageError, before or while connecting);
 //   3 a protocol or peer fault (ProtocolError: report_protocol_failure).
-int run_server_session(const ServerOptions& options, const std::function<void(Channel&)>& session);
+// The channel is opened by open_channel(options, open_transport).
+int run_server_session(const ServerOptions& options, const std::function<void(Channel&)>& session,
+                       const TransportOpener& open_transport = {});
 
 }  // namespace demfdm::protocol

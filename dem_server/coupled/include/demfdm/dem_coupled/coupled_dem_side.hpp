@@ -76,7 +76,9 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
 };
 
 // dem_server without a subcommand: serves the DEM side of a coupled run. Returns the exit code.
-int serve_coupled(const protocol::ServerOptions& options);
+// With `open_transport` the session runs over the transport it returns (demfdm_sweep: one pair's MPI
+// communicator) instead of the options' --listen/--connect address.
+int serve_coupled(const protocol::ServerOptions& options, const protocol::TransportOpener& open_transport = {});
 
 // `dem_server validate SCENE`: 0 when the DEM side's part of a coupled scene is valid, 2 otherwise.
 int validate_coupled_scene(const std::string& path);

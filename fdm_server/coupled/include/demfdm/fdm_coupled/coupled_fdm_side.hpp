@@ -54,6 +54,8 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   void run_alone(double time_step);
 
   double settlement() const { return settlement_; }
+  // What finish() wrote to summary.json; none before.
+  const std::optional<UnitCellSummary>& written_summary() const { return written_summary_; }
   const fdm::FdmModel& model() const { return cell_.model; }
 
  private:
@@ -109,6 +111,7 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   std::uint64_t cycle_offset_ = 0;  // cycles before this session (a resumed run)
   std::vector<std::pair<std::string, std::string>> written_checkpoints_;  // (fdm, dem) files of this session
   bool finished_ = false;
+  std::optional<UnitCellSummary> written_summary_;
 };
 
 }  // namespace demfdm::fdm_coupled

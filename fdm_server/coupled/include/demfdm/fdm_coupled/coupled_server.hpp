@@ -1,6 +1,8 @@
 #pragma once
+#include <optional>
 #include <string>
 
+#include "demfdm/fdm_coupled/unit_cell_results.hpp"
 #include "demfdm/protocol/server_command_line.hpp"
 
 namespace demfdm::fdm_coupled {
@@ -9,6 +11,16 @@ namespace demfdm::fdm_coupled {
 // or the built-in default scene), writing results.h5 and summary.json into --out. Returns the exit code
 // (0, 1, 2, 3 as everywhere).
 int serve_coupled(const protocol::ServerOptions& options);
+
+// What serve_coupled does, over the transport `open_transport` returns when it is given (demfdm_sweep: one
+// pair's MPI communicator), else over the options' --listen/--connect address. Gives the exit code and the
+// summary written to summary.json (none when the run stopped before the FDM side was set up).
+struct CoupledServeResult {
+  int exit_code = 0;
+  std::optional<UnitCellSummary> summary;
+};
+CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
+                                         const protocol::TransportOpener& open_transport);
 
 // `fdm_server validate SCENE`: reads the scene as the coupled mode would; 0 when valid, 2 with the
 // `scenario error:` line otherwise.
