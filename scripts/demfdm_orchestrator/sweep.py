@@ -126,7 +126,8 @@ def make_variant_texts(sweep_path, base, quick, variants):
     effective_base = scenario_file.apply_overrides(scenario, quick_list, base)
     listed_quick = ", ".join(f"{'.'.join(p)} = {toml_writer.format_value(v)}" for p, v in quick_list)
     for v in variants:
-        effective = scenario_file.apply_overrides(effective_base, v.overrides, base, what=f"variant '{v.name}':")
+        effective = scenario_file.apply_overrides(effective_base, v.overrides, sweep_path,
+                                                  what=f"variant '{v.name}' (base {os.path.basename(base)}):")
         listed = ", ".join(f"{'.'.join(p)} = {toml_writer.format_value(x)}" for p, x in v.overrides) or "none"
         header = f"# Written by demfdm sweep from {sweep_path}: variant '{v.name}' of {base}\n"
         if quick_list:
@@ -135,8 +136,9 @@ def make_variant_texts(sweep_path, base, quick, variants):
         v.text = header + toml_writer.dumps(effective)
 
 
-def validate_variants(variants, commands, note):
-    """Each variant's scenario checked by both servers; the first refusal is an OrchestratorError naming it."""
+def validate_variants(variants, commands, note, out_dir):
+    """Each variant's scenario checked by both servers; the first refusal is an OrchestratorError naming it
+    (and the file as it will be written, out_dir/<variant>/scenario.toml)."""
     with tempfile.TemporaryDirectory(prefix="demfdm-sweep-") as tmp:
         for v in variants:
             scene = os.path.join(tmp, v.name, "scenario.toml")
@@ -147,7 +149,8 @@ def validate_variants(variants, commands, note):
                 try:
                     server_validation.validate_with_server(f"{label}_server", argv, scene, note)
                 except OrchestratorError as e:
-                    raise OrchestratorError(f"variant '{v.name}': {e}", e.code) from None
+                    message = str(e).replace(scene, os.path.join(out_dir, v.name, "scenario.toml"))
+                    raise OrchestratorError(f"variant '{v.name}': {message}", e.code) from None
 
 
 def override_keys(variants):
@@ -277,8 +280,8 @@ def _sweep(args, repo_root, console, world):
     elif world[1] % 2:
         raise OrchestratorError(f"this MPI job has {world[1]} ranks: a sweep needs an even number (two per variant)")
     make_variant_texts(args.sweep, base, quick, variants)
-    validate_variants(variants, commands, console.note)
     out_dir = os.path.abspath(args.out)
+    validate_variants(variants, commands, console.note, out_dir)
     pairs = (world[1] if world else args.np) // 2
     if rank == 0:
         try:

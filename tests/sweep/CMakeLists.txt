@@ -6,7 +6,7 @@ set(sweep_env
   MPIEXEC=${MPIEXEC_EXECUTABLE}
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
   OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_plm=isolated)
-foreach(suite SweepMatchesSingleRuns InvalidVariant UnstableVariant)
+foreach(suite SweepMatchesSingleRuns SweepFileForms InvalidVariant UnstableVariant)
   add_test(NAME sweep.${suite}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py -v ${suite}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -128,6 +128,52 @@ overrides = { "cell.column_length" = 0.08 }
         self.assertGreater(os.path.getsize(path), 10000)
 
 
+class SweepFileForms(unittest.TestCase):
+    """The sweep file alone (nothing runs): the grid form, names, and refusals naming the key."""
+
+    @classmethod
+    def setUpClass(cls):
+        sys.path.insert(0, os.path.join(SOURCE, "scripts"))
+        from demfdm_orchestrator import errors, sweep
+        cls.sweep, cls.errors = sweep, errors
+
+    def read(self, name, body):
+        return self.sweep.read_sweep(write_sweep(name, body))
+
+    def test_grid_gives_every_combination_after_the_listed_variants(self):
+        _, quick, io_timeout, variants = self.read("grid", """
+quick = false
+[[variant]]
+name = "first"
+overrides = { cell = { column_length = 0.09 } }
+[grid]
+"cell.column_length" = [0.08, 0.1]
+"clay.mohr_coulomb.cohesion" = [10.0e3, 15.0e3, 20.0e3]
+""")
+        self.assertEqual((quick, io_timeout), (False, 10.0))
+        self.assertEqual(len(variants), 1 + 2 * 3)
+        self.assertEqual(variants[0].dotted(), {"cell.column_length": 0.09})
+        self.assertEqual(variants[1].name, "column_length-0.08_cohesion-10000.0")
+        self.assertEqual(variants[-1].dotted(), {"cell.column_length": 0.1, "clay.mohr_coulomb.cohesion": 20.0e3})
+        self.assertEqual(len({v.name for v in variants}), len(variants))
+        self.assertEqual(self.sweep.override_keys(variants), ["cell.column_length", "clay.mohr_coulomb.cohesion"])
+
+    def test_refusals_name_the_key(self):
+        cases = {
+            "no_variants": ("", "no variants"),
+            "unknown_key": ("repeats = 2\n[[variant]]\nname = 'a'\n", "'repeats'"),
+            "bad_name": ("[[variant]]\nname = '../x'\n", "variant[0].name"),
+            "twice": ("[[variant]]\nname = 'a'\n[[variant]]\nname = 'a'\n", "'a' is used twice"),
+            "empty_axis": ("[grid]\n'cell.column_length' = []\n", "grid key 'cell.column_length'"),
+        }
+        for name, (body, words) in cases.items():
+            with self.subTest(case=name):
+                with self.assertRaises(self.errors.OrchestratorError) as caught:
+                    self.read(name, body)
+                self.assertIn(words, str(caught.exception))
+                self.assertEqual(caught.exception.code, 2)
+
+
 class InvalidVariant(unittest.TestCase):
     def check_refused(self, name, body, words):
         p, out = sweep_under_mpirun(name, body, ranks=4, timeout=120)
