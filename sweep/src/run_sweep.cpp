@@ -85,6 +85,7 @@ int run_sweep(const SweepPlan& plan) {
   const int pairs = size / 2;
   const int pair_index = rank / 2;
   const Role role = rank % 2 == 0 ? Role::kFdm : Role::kDem;
+  // One communicator per pair for the whole sweep, freed only at the end (see open_mpi_pair_transport).
   MPI_Comm pair = MPI_COMM_NULL;
   MPI_Comm_split(MPI_COMM_WORLD, pair_index, rank % 2, &pair);
 

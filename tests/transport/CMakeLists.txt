@@ -29,6 +29,15 @@ add_test(NAME transport.mpi_contract
 set_tests_properties(transport.mpi_contract PROPERTIES
   TIMEOUT 120
   ENVIRONMENT "${demfdm_transport_mpi_environment}")
+# The transports of a sweep's pairs: one job of 4 ranks split into two pair communicators.
+add_executable(transport_mpi_pair_tests mpi_pair_test.cpp)
+target_link_libraries(transport_mpi_pair_tests PRIVATE demfdm_protocol GTest::gtest_main)
+add_test(NAME transport.mpi_pairs
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 4 $<TARGET_FILE:transport_mpi_pair_tests>
+         WORKING_DIRECTORY ${demfdm_transport_scratch})
+set_tests_properties(transport.mpi_pairs PROPERTIES
+  TIMEOUT 120
+  ENVIRONMENT "${demfdm_transport_mpi_environment}")
 # Without a launcher MPI starts as a world of one rank, where mpi:// must be refused as a usage error.
 add_test(NAME transport.mpi_outside_launcher
          COMMAND $<TARGET_FILE:transport_mpi_tests> --gtest_filter=MpiOutsideLauncher.*
