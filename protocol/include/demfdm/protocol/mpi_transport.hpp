@@ -63,9 +63,9 @@ std::unique_ptr<MpiTransport> open_mpi_transport(const Address& address, const T
 // `session` (0, 1, ...): its tag is the session's own, so both ranks agree on it even when one of them
 // skipped an earlier session, and no frame of an earlier session can reach a later one. MPI must be
 // initialised. Keep one communicator for all the sessions of a pair: a session that ended early may leave
-// frames unread on it (e.g. a close notice), which are harmless on their own tag but, on a communicator freed
-// and split again, met a later session's frames in Open MPI 4.1 (which reuses the context) and held them up
-// (tests/transport/mpi_pair_test.cpp). Throws AddressError when the communicator does not have two ranks,
+// frames unread on it (e.g. a close notice), harmless on their own tag; but with such frames left on a freed
+// communicator, a later session on a newly split one never received its first frame under Open MPI 4.1
+// (seen while writing tests/transport/mpi_pair_test.cpp). Throws AddressError when the communicator does not have two ranks,
 // ProtocolError when the session number is beyond the MPI tags.
 std::unique_ptr<MpiTransport> open_mpi_pair_transport(MPI_Comm pair, int session, const TransportOptions& options = {});
 
