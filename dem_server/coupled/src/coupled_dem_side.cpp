@@ -423,7 +423,7 @@ void CoupledDemSide::record_traffic(const protocol::ChannelTraffic& traffic, std
   if (output_) write_dem_summary();
 }
 
-int serve_coupled(const protocol::ServerOptions& options) {
+int serve_coupled(const protocol::ServerOptions& options, const protocol::TransportOpener& open_transport) {
   // The FDM side drives the session and ends it, also on Ctrl-C: the DEM side waits for its SHUTDOWN.
   std::signal(SIGINT, SIG_IGN);
   std::optional<ScenarioTable> root;
@@ -448,7 +448,7 @@ int serve_coupled(const protocol::ServerOptions& options) {
   const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
     const std::uint64_t cycles = protocol::serve_dem_session(channel, side, policy);
     side.record_traffic(channel.traffic(), cycles);
-  });
+  }, open_transport);
   try {
     side.finish(protocol::ShutdownReason::kFailureElsewhere);
   } catch (const std::exception&) {
