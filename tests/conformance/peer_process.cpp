@@ -34,7 +34,10 @@ std::string single_quoted(const std::string& s) {
 
 PeerProcess::PeerProcess(const std::string& command, const std::vector<std::string>& args) {
   std::string line = command;
-  for (const auto& a : args) line += " " + single_quoted(a);
+  for (const auto& a : args) {
+    line += ' ';  // appended in two steps: GCC 12 flags `" " + std::string` with a false -Wrestrict
+    line += single_quoted(a);
+  }
   std::string path_template =
       (std::filesystem::temp_directory_path() / "demfdm_conformance_stderr_XXXXXX").string();
   const int fd = mkstemp(path_template.data());
