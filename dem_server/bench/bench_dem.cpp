@@ -4,6 +4,7 @@
 // part of the model on or off to show its cost.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <utility>
 #include <vector>
@@ -106,6 +107,35 @@ void BM_Pack20k_ShuffledNoSpatialSort(benchmark::State& s) {
   run_bench(s, "pack20k.txt.gz", 1, {.spatial_sort = false, .shuffled = true}, 500);
 }
 
+// What a cycle costs that does not scale with the balls: a few of the 20k packing's lowest balls in the same box
+// and model. The feature variants are dispatched once per cycle to a compile-time instantiation, so a feature
+// that is off runs the same loops as a build without it; this per-cycle constant (dispatch, list check, wall
+// update) bounds what the switch itself can cost (scripts/bench_features).
+void BM_FixedCostPerCycle(benchmark::State& s) {
+  const Packing& full = packing("pack20k.txt.gz");
+  std::vector<std::size_t> order(full.radius.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::partial_sort(order.begin(), order.begin() + 8, order.end(),
+                    [&](std::size_t a, std::size_t b) { return full.y[a] < full.y[b]; });
+  Packing few;
+  few.width = full.width;
+  few.height = full.height;
+  for (std::size_t k = 0; k < 8; ++k) {
+    const std::size_t i = order[k];
+    few.radius.push_back(full.radius[i]);
+    few.x.push_back(full.x[i]);
+    few.y.push_back(full.y[i]);
+    few.vx.push_back(0.0);
+    few.vy.push_back(0.0);
+    few.omega.push_back(0.0);
+    few.mass.push_back(full.mass[i]);
+  }
+  Model m = make_model(few, 1, {});
+  m.run(500);
+  for (auto _ : s) m.cycle();
+  s.counters["balls"] = static_cast<double>(m.balls().size());
+}
+
 BENCHMARK(BM_Pack5k)->Iterations(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k)->Iterations(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack100k)->Iterations(2000)->Unit(benchmark::kMillisecond);
@@ -119,6 +149,7 @@ BENCHMARK(BM_Pack20k_Energy)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_LocalDamping)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_Shuffled)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_ShuffledNoSpatialSort)->Iterations(3000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FixedCostPerCycle)->Iterations(200000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace demfdm::dem::bench

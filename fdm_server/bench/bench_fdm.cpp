@@ -91,6 +91,11 @@ void BM_elastic_pore_fluid(benchmark::State& s) { run(s, {.pore_fluid = true}); 
 void BM_elastic_large_strain(benchmark::State& s) { run(s, {.large_strain = true}); }
 void BM_elastic_histories(benchmark::State& s) { run(s, {.histories = true}); }
 
+// What a cycle costs that does not scale with the zones (a 2 x 2 grid): the optional features run as separate
+// loops chosen once per cycle, so this per-cycle constant bounds what a switched-off feature can cost.
+void BM_fixed_cost_per_cycle(benchmark::State& s) { run(s, {}); }
+BENCHMARK(BM_fixed_cost_per_cycle)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 // 45^2 = 2025, 142^2 = 20164, 447^2 = 199809 zones.
 BENCHMARK(BM_elastic)->Arg(45)->Arg(142)->Arg(447)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_mohr_coulomb_yielding)->Arg(45)->Arg(142)->Arg(447)->Unit(benchmark::kMicrosecond);

@@ -1,0 +1,71 @@
+"""A row of the accuracy table, and the Pareto front of a case (no setting both faster and more accurate)."""
+import csv
+import math
+
+COLUMNS = ("case", "knob", "value", "wall_time_s", "error", "error_definition", "reference", "status", "pareto",
+           "note")
+
+
+class Row:
+    """One setting of one case: its wall time and its error against the case's reference. status: "ok",
+    "reference" (the run the others of its case are measured against; its error is 0 by definition), "failed"
+    (the run did not finish: exit code and message in note) or "skipped" (the build refused a key)."""
+
+    def __init__(self, case, knob, value, wall_time_s=math.nan, error=math.nan, error_definition="",
+                 reference="", status="ok", note=""):
+        self.case, self.knob, self.value = case, knob, value
+        self.wall_time_s, self.error = wall_time_s, error
+        self.error_definition, self.reference = error_definition, reference
+        self.status, self.note = status, note
+        self.pareto = False
+
+    def measured(self):
+        return self.status in ("ok", "reference") and math.isfinite(self.error) and math.isfinite(self.wall_time_s)
+
+    def as_dict(self):
+        return {"case": self.case, "knob": self.knob, "value": self.value,
+                "wall_time_s": f"{self.wall_time_s:.4g}" if math.isfinite(self.wall_time_s) else "",
+                "error": f"{self.error:.4g}" if math.isfinite(self.error) else "",
+                "error_definition": self.error_definition, "reference": self.reference, "status": self.status,
+                "pareto": "yes" if self.pareto else "", "note": self.note}
+
+
+def mark_pareto_fronts(rows):
+    """Marks, within each case, the settings no other setting beats in both wall time and error."""
+    for case in dict.fromkeys(r.case for r in rows):
+        points = [r for r in rows if r.case == case and r.measured()]
+        for r in points:
+            r.pareto = not any(o is not r and o.wall_time_s <= r.wall_time_s and o.error <= r.error and
+                               (o.wall_time_s < r.wall_time_s or o.error < r.error) for o in points)
+
+
+def write_csv(rows, path):
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow(r.as_dict())
+
+
+def read_csv(path):
+    rows = []
+    with open(path, newline="", encoding="utf-8") as f:
+        for d in csv.DictReader(f):
+            r = Row(d["case"], d["knob"], d["value"],
+                    float(d["wall_time_s"]) if d["wall_time_s"] else math.nan,
+                    float(d["error"]) if d["error"] else math.nan, d["error_definition"], d["reference"],
+                    d["status"], d["note"])
+            r.pareto = d["pareto"] == "yes"
+            rows.append(r)
+    return rows
+
+
+def markdown_table(rows):
+    lines = ["| case | knob | value | wall time (s) | error | Pareto | reference / note |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        d = r.as_dict()
+        err = d["error"] if r.status != "reference" else "0 (reference)"
+        tail = r.note if r.status in ("failed", "skipped") else (r.note or "")
+        lines.append(f"| {r.case} | {r.knob} | {r.value} | {d['wall_time_s']} | {err if r.status != 'failed' and r.status != 'skipped' else r.status} | "
+                     f"{'*' if r.pareto else ''} | {tail} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,7 @@
+# scripts/bench_accuracy on a tiny ladder (seconds): the Lame cylinder at two zone sizes and an undamped DEM
+# impact at two time steps; the table must hold the rows and the error must fall with refinement.
+add_test(NAME accuracy.TinyLadderErrorFallsWithRefinement
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tiny_ladder_test.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(accuracy.TinyLadderErrorFallsWithRefinement PROPERTIES TIMEOUT 120
+  ENVIRONMENT "DEMFDM_SOURCE_DIR=${CMAKE_SOURCE_DIR};DEMFDM_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
