@@ -19,9 +19,9 @@ cases (--case NAME or a group: {', '.join(GROUPS)}):
   runs only the named knobs of that case. Knobs: FDM cases zone_scale; DEM impacts steps_per_contact (the
   table's knob is its inverse, dt_over_contact_time); continuum_column zone_scale, coupling.time_step_safety; unit_cell
   particle_scale, zone_scale, coupling.time_step_safety, damping ("clay/dem"), loading.footing_velocity,
-  coupling.position_interval, coupling.mode.
+  coupling.position_interval, coupling.mode, dem.seed.
 
-writes DIR/accuracy.csv (case, knob, value, wall_time_s, error, error_definition, reference, status, pareto,
+writes DIR/accuracy.csv (case, knob, value, wall_time_s, cpu_time_s, error, error_definition, reference, status, pareto,
 note), DIR/accuracy.md (the same as a markdown table), DIR/accuracy.png (wall time against error, log-log,
 Pareto front of each case) and every run in DIR/runs/<case>/<knob>_<value>/.
 --combo KNOB=V,KNOB=V (repeatable) adds the case unit_cell/combined: each combined setting against
@@ -57,7 +57,7 @@ class Context:
     def report(self, row):
         err = "reference" if row.status == "reference" else (f"{row.error:.3g}" if math.isfinite(row.error)
                                                               else row.status)
-        wall = f"{row.wall_time_s:.3g} s" if math.isfinite(row.wall_time_s) else "-"
+        wall = f"{row.wall_time_s:.3g} s (CPU {row.cpu_time_s:.3g} s)" if math.isfinite(row.wall_time_s) else "-"
         self.note(f"{row.case} {row.knob} = {row.value}: {wall}, error {err}  {row.note}")
 
 
@@ -105,7 +105,22 @@ def main(argv, repo_root):
     p.add_argument("--combo-reference", metavar="KNOB=V,KNOB=V",
                    help="unit cell: the reference of the --combo settings (default: the slowest footing "
                         "velocity of the loading-rate ladder, other settings as the scenario)")
+    p.add_argument("--time", choices=("wall", "cpu"), default="wall",
+                   help="the time of the Pareto fronts and the plot: wall clock (default) or the CPU time of the "
+                        "run's processes (steadier on a shared machine; for a serial coupled run about the wall "
+                        "time it would take alone)")
+    p.add_argument("--replot", action="store_true", help="only redraw DIR/accuracy.png (and accuracy.md) from "
+                   "DIR/accuracy.csv")
     args = p.parse_args(argv)
+    ladder.Row.time_column = f"{args.time}_time_s"
+    if args.replot:
+        from . import pareto_plot
+        rows = ladder.read_csv(os.path.join(args.out, "accuracy.csv"))
+        ladder.mark_pareto_fronts(rows)
+        with open(os.path.join(args.out, "accuracy.md"), "w", encoding="utf-8") as f:
+            f.write(ladder.markdown_table(rows))
+        pareto_plot.plot(rows, os.path.join(args.out, "accuracy.png"), f"bench_accuracy: {len(rows)} settings")
+        return 0
 
     cases = []
     for name in args.case or ["all"]:

@@ -74,7 +74,7 @@ def run_case(ctx, ladders):
             argv = ctx.demfdm_run(path, run_dir) + ["--dem-cmd", os.path.join(ctx.bin_dir, "continuum_column")]
             out = runs.timed_run(argv, os.path.join(run_dir, "bench.log"), ctx.timeout_s)
             row = Row("continuum_column", knob, value, out.wall_time_s, error_definition=DEFINITION,
-                      reference=REFERENCE)
+                      reference=REFERENCE, cpu_time_s=out.cpu_time_s)
             if not out.ok:
                 row.status, row.note = "failed", f"exit {out.returncode}: {out.last_error}"
             else:

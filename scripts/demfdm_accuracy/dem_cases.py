@@ -29,7 +29,7 @@ def run_case(ctx, name, steps_ladder):
             row.status, row.note = "failed", f"exit {code}: {err.strip()[-200:]}"
         else:
             d = json.loads(out)
-            row.wall_time_s = d["wall_time_s"]
+            row.wall_time_s = row.cpu_time_s = d["wall_time_s"]  # one thread, timed inside
             row.error = max(abs(d["duration_error"]), abs(d["restitution_error"]))
             row.note = (f"{steps} steps per contact; duration {d['duration_error']:+.2e}, "
                         f"restitution {d['restitution_error']:+.2e}")

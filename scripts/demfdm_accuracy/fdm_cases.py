@@ -158,7 +158,8 @@ def run_case(ctx, name, factors):
                                          f"x {f} (grading ratios ^ 1/{f}): {zone_count} zones")
         out = runs.timed_run([os.path.join(ctx.bin_dir, "fdm_server"), "run", path, "--out", run_dir, "--quiet"],
                              os.path.join(run_dir, "run.log"), ctx.timeout_s)
-        row = Row(name, "zone_scale", f, out.wall_time_s, error_definition=definition, reference=reference)
+        row = Row(name, "zone_scale", f, out.wall_time_s, error_definition=definition, reference=reference,
+                  cpu_time_s=out.cpu_time_s)
         if not out.ok:
             row.status, row.note = "failed", f"exit {out.returncode}: {out.last_error}"
         else:

@@ -2,7 +2,7 @@
 import csv
 import math
 
-COLUMNS = ("case", "knob", "value", "wall_time_s", "error", "error_definition", "reference", "status", "pareto",
+COLUMNS = ("case", "knob", "value", "wall_time_s", "cpu_time_s", "error", "error_definition", "reference", "status", "pareto",
            "note")
 
 
@@ -11,20 +11,29 @@ class Row:
     "reference" (the run the others of its case are measured against; its error is 0 by definition), "failed"
     (the run did not finish: exit code and message in note) or "skipped" (the build refused a key)."""
 
+    # Which time the Pareto fronts and the plot use: "wall_time_s" or "cpu_time_s" (bench_accuracy --time).
+    time_column = "wall_time_s"
+
     def __init__(self, case, knob, value, wall_time_s=math.nan, error=math.nan, error_definition="",
-                 reference="", status="ok", note=""):
+                 reference="", status="ok", note="", cpu_time_s=math.nan):
         self.case, self.knob, self.value = case, knob, value
         self.wall_time_s, self.error = wall_time_s, error
+        self.cpu_time_s = cpu_time_s
         self.error_definition, self.reference = error_definition, reference
         self.status, self.note = status, note
         self.pareto = False
 
+    @property
+    def time_s(self):
+        return getattr(self, Row.time_column)
+
     def measured(self):
-        return self.status in ("ok", "reference") and math.isfinite(self.error) and math.isfinite(self.wall_time_s)
+        return self.status in ("ok", "reference") and math.isfinite(self.error) and math.isfinite(self.time_s)
 
     def as_dict(self):
         return {"case": self.case, "knob": self.knob, "value": self.value,
                 "wall_time_s": f"{self.wall_time_s:.4g}" if math.isfinite(self.wall_time_s) else "",
+                "cpu_time_s": f"{self.cpu_time_s:.4g}" if math.isfinite(self.cpu_time_s) else "",
                 "error": f"{self.error:.4g}" if math.isfinite(self.error) else "",
                 "error_definition": self.error_definition, "reference": self.reference, "status": self.status,
                 "pareto": "yes" if self.pareto else "", "note": self.note}
@@ -35,8 +44,8 @@ def mark_pareto_fronts(rows):
     for case in dict.fromkeys(r.case for r in rows):
         points = [r for r in rows if r.case == case and r.measured()]
         for r in points:
-            r.pareto = not any(o is not r and o.wall_time_s <= r.wall_time_s and o.error <= r.error and
-                               (o.wall_time_s < r.wall_time_s or o.error < r.error) for o in points)
+            r.pareto = not any(o is not r and o.time_s <= r.time_s and o.error <= r.error and
+                               (o.time_s < r.time_s or o.error < r.error) for o in points)
 
 
 def write_csv(rows, path):
@@ -54,18 +63,19 @@ def read_csv(path):
             r = Row(d["case"], d["knob"], d["value"],
                     float(d["wall_time_s"]) if d["wall_time_s"] else math.nan,
                     float(d["error"]) if d["error"] else math.nan, d["error_definition"], d["reference"],
-                    d["status"], d["note"])
+                    d["status"], d["note"], float(d["cpu_time_s"]) if d.get("cpu_time_s") else math.nan)
             r.pareto = d["pareto"] == "yes"
             rows.append(r)
     return rows
 
 
 def markdown_table(rows):
-    lines = ["| case | knob | value | wall time (s) | error | Pareto | reference / note |", "|---|---|---|---|---|---|---|"]
+    lines = ["| case | knob | value | wall time (s) | CPU time (s) | error | Pareto | reference / note |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         d = r.as_dict()
         err = d["error"] if r.status != "reference" else "0 (reference)"
         tail = r.note if r.status in ("failed", "skipped") else (r.note or "")
-        lines.append(f"| {r.case} | {r.knob} | {r.value} | {d['wall_time_s']} | {err if r.status != 'failed' and r.status != 'skipped' else r.status} | "
+        lines.append(f"| {r.case} | {r.knob} | {r.value} | {d['wall_time_s']} | {d['cpu_time_s']} | {err if r.status != 'failed' and r.status != 'skipped' else r.status} | "
                      f"{'*' if r.pareto else ''} | {tail} |")
     return "\n".join(lines) + "\n"

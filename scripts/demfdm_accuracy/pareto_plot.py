@@ -5,6 +5,8 @@ import math
 
 import matplotlib
 
+from .ladder import Row
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -43,7 +45,7 @@ def plot(rows, path, title):
                 label = case if len(knobs) == 1 else f"{case}: {knob}"
                 if len(cases) == 1 and len(knobs) > 1:
                     label = knob
-                xs = [r.wall_time_s for r in pts]
+                xs = [r.time_s for r in pts]
                 ys = [max(r.error, floor) for r in pts]
                 filled = [r.error > 0 for r in pts]
                 m = MARKERS[ki % len(MARKERS)]
@@ -54,16 +56,16 @@ def plot(rows, path, title):
                 for r, x, y in zip(pts, xs, ys):
                     ax.annotate(str(r.value), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=6,
                                 color=colour)
-            front = sorted((r for r in fam_rows if r.case == case and r.pareto), key=lambda r: r.wall_time_s)
+            front = sorted((r for r in fam_rows if r.case == case and r.pareto), key=lambda r: r.time_s)
             if front:
-                fx = [r.wall_time_s for r in front]
+                fx = [r.time_s for r in front]
                 fy = [max(r.error, floor) for r in front]
                 ax.step(fx, fy, where="post", color=colour, linewidth=0.8, alpha=0.7)
                 ax.scatter(fx, fy, s=110, facecolors="none", edgecolors=colour, linewidths=0.8, zorder=2)
         ax.axhline(floor, color="0.6", linewidth=0.6, linestyle=":")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("wall time (s)")
+        ax.set_xlabel("wall time (s)" if Row.time_column == "wall_time_s" else "CPU time of the run's processes (s)")
         ax.set_ylabel("error (relative)")
         ax.set_title(fam, fontsize=9)
         ax.grid(True, which="both", linewidth=0.3, alpha=0.5)

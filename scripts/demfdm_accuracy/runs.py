@@ -1,5 +1,6 @@
 """Running one executable with a wall-clock timer and a log file; variant scenario files."""
 import os
+import resource
 import subprocess
 import sys
 import time
@@ -12,9 +13,10 @@ from demfdm_orchestrator import toml_writer  # noqa: E402
 
 
 class RunOutcome:
-    def __init__(self, returncode, wall_time_s, last_error):
+    def __init__(self, returncode, wall_time_s, last_error, cpu_time_s=float("nan")):
         self.returncode = returncode
         self.wall_time_s = wall_time_s
+        self.cpu_time_s = cpu_time_s  # user + system time of the run's processes (both sides of a coupled run)
         self.last_error = last_error  # last non-empty stderr line, for the table's note
 
     @property
@@ -22,10 +24,17 @@ class RunOutcome:
         return self.returncode == 0
 
 
+def _children_cpu_s():
+    u = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return u.ru_utime + u.ru_stime
+
+
 def timed_run(argv, log_path, timeout_s, env=None):
-    """Runs argv with stdout and stderr into log_path; (exit code, wall time, last stderr line). A timeout counts
-    as exit code 1 with a note."""
+    """Runs argv with stdout and stderr into log_path; (exit code, wall time, last stderr line, CPU time). The CPU
+    time is that of every process of the run (RUSAGE_CHILDREN counts descendants once they are reaped): on a
+    shared machine it moves far less with the load than the wall time does. A timeout counts as exit code 1."""
     os.makedirs(os.path.dirname(log_path), exist_ok=True)
+    cpu_start = _children_cpu_s()
     start = time.perf_counter()
     with open(log_path, "w", encoding="utf-8") as log:
         log.write("$ " + " ".join(argv) + "\n")
@@ -37,9 +46,10 @@ def timed_run(argv, log_path, timeout_s, env=None):
         except subprocess.TimeoutExpired:
             code = None
     wall = time.perf_counter() - start
+    cpu = _children_cpu_s() - cpu_start
     if code is None:
-        return RunOutcome(1, wall, f"timed out after {timeout_s:g} s")
-    return RunOutcome(code, wall, last_error_line(log_path) if code != 0 else "")
+        return RunOutcome(1, wall, f"timed out after {timeout_s:g} s", cpu)
+    return RunOutcome(code, wall, last_error_line(log_path) if code != 0 else "", cpu)
 
 
 def last_error_line(log_path):
@@ -103,7 +113,7 @@ def save_outcome(run_dir, outcome):
     import json
     with open(os.path.join(run_dir, "bench_outcome.json"), "w", encoding="utf-8") as f:
         json.dump({"returncode": outcome.returncode, "wall_time_s": outcome.wall_time_s,
-                   "last_error": outcome.last_error}, f)
+                   "cpu_time_s": outcome.cpu_time_s, "last_error": outcome.last_error}, f)
 
 
 def reusable_outcome(run_dir, path, document, header):
@@ -119,4 +129,4 @@ def reusable_outcome(run_dir, path, document, header):
         return None
     if not same or d.get("returncode") != 0:
         return None
-    return RunOutcome(d["returncode"], d["wall_time_s"], d.get("last_error", ""))
+    return RunOutcome(d["returncode"], d["wall_time_s"], d.get("last_error", ""), d.get("cpu_time_s", float("nan")))

@@ -17,6 +17,8 @@ Knobs:
   loading.footing_velocity   m/s
   coupling.position_interval cycles between interface positions sent to the DEM side
   coupling.mode              "serial" | "concurrent" (only in builds that know the key; refused: skipped)
+  dem.seed                   the packing's random seed: not a refinement but the spread of the curve over
+                             statistically equal columns, the floor below which no other knob's error means much
 """
 import math
 import os
@@ -44,6 +46,7 @@ FULL_LADDERS = [
     ("loading.footing_velocity", [0.05, 0.1, 0.2, 0.3, 0.6], "min"),
     ("coupling.position_interval", [1, 10, 100, 1000], "min"),
     ("coupling.mode", ["serial", "concurrent"], "serial"),
+    ("dem.seed", [1, 2, 3], 1),
 ]
 QUICK_LADDERS = [
     ("particle_scale", [1.0, 1.25], "min"),
@@ -53,6 +56,7 @@ QUICK_LADDERS = [
     ("loading.footing_velocity", [0.15, 0.3], "min"),
     ("coupling.position_interval", [10, 100], "min"),
     ("coupling.mode", ["serial", "concurrent"], "serial"),
+    ("dem.seed", [1, 2], 1),
 ]
 
 
@@ -92,6 +96,8 @@ def load_curve(results_path):
         s = f["/history/settlement"][...]
         q = f["/history/stress_total"][...]
         cycles = int(f["/history/cycle"][-1]) if len(f["/history/cycle"]) else 0
+    if len(s) == 0:
+        return s, q, cycles
     s = np.maximum.accumulate(s)
     keep = np.concatenate(([True], np.diff(s) > 0))
     return s[keep], q[keep], cycles
@@ -100,6 +106,8 @@ def load_curve(results_path):
 def curve_error(curve, reference, target):
     s, q, _ = curve
     rs, rq, _ = reference
+    if len(s) == 0 or len(rs) == 0:
+        return math.nan
     top = min(target, s[-1], rs[-1])
     if top < 0.95 * target:
         return math.nan
@@ -147,7 +155,8 @@ class UnitCellLadder:
                     run_dir, out = default_dir, default_out
                 else:
                     run_dir, out = self.run_variant([(knob, value)], f"{runs.slug(knob)}_{runs.slug(value)}")
-                row = Row(f"{CASE}/{knob}", knob, value, out.wall_time_s, error_definition=DEFINITION)
+                row = Row(f"{CASE}/{knob}", knob, value, out.wall_time_s, error_definition=DEFINITION,
+                          cpu_time_s=out.cpu_time_s)
                 if out.returncode == 2:
                     row.status = "skipped"
                     row.note = f"refused by this build (exit 2): {out.last_error}"
@@ -234,7 +243,8 @@ def run_combined(ladder, candidates, reference):
     for settings in [reference] + [c for c in candidates if c != reference]:
         run_dir, out = ladder.run_variant(settings, _settings_name(settings))
         label = ", ".join(f"{k} = {v}" for k, v in settings) or "scenario"
-        row = Row(COMBINED, "settings", label, out.wall_time_s, error_definition=DEFINITION, reference=ref_label)
+        row = Row(COMBINED, "settings", label, out.wall_time_s, error_definition=DEFINITION, reference=ref_label,
+                  cpu_time_s=out.cpu_time_s)
         if not out.ok:
             row.status = "skipped" if out.returncode == 2 else "failed"
             row.note = f"exit {out.returncode}: {out.last_error}"

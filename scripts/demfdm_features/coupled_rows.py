@@ -3,6 +3,7 @@ scripts/demfdm with one feature switched against the scenario's own setting. The
 difference of two runs, to the target settlement and to half of it, divided by the difference of their cycle
 counts, so the column's generation and the start-up cancel out. Runs are interleaved over the variants and
 repeated; medians are reported."""
+import json
 import os
 import statistics
 import subprocess
@@ -54,7 +55,6 @@ def _run(repo_root, bin_dir, doc, run_dir):
     if done.returncode != 0:
         raise RuntimeError(f"{run_dir}: exit {done.returncode}: {done.stderr[-500:]}")
     with open(os.path.join(run_dir, "summary.json"), encoding="utf-8") as f:
-        import json
         cycles = json.load(f)["cycles"]
     return wall, cycles
 
@@ -64,7 +64,7 @@ def measure(repo_root, bin_dir, out_dir, repetitions, note):
     target = base["loading"]["target_settlement"]
     settings = {}
     for feature, on, off in VARIANTS:
-        for state, overrides in (("on", on), ("off", off)):
+        for overrides in (on, off):
             key = tuple(sorted((k, repr(v)) for k, v in overrides.items()))
             settings.setdefault(key, overrides)
     per_cycle = {}
@@ -72,7 +72,6 @@ def measure(repo_root, bin_dir, out_dir, repetitions, note):
         for key, overrides in settings.items():
             walls = []
             for fraction in (1.0, 0.5):
-                doc = {k: v for k, v in base.items()}
                 doc = tomllib.loads(toml_writer.dumps(base))  # a deep copy
                 for k, v in overrides.items():
                     _set(doc, k, v)

@@ -23,9 +23,12 @@ def main():
                        stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=100)
     assert p.returncode == 0, p.stderr[-3000:]
     with open(os.path.join(OUT, "accuracy.csv"), newline="") as f:
-        rows = list(csv.DictReader(f))
-    assert [(r["case"], r["value"]) for r in rows] == [("dem_impact_undamped", "0.1"), ("dem_impact_undamped", "0.01"),
-                                                      ("fdm_lame", "0.5"), ("fdm_lame", "1.0")], rows
+        rows = sorted(csv.DictReader(f), key=lambda r: (r["case"], -float(r["value"])))
+    # DEM rows carry the time step as a fraction of the contact duration (coarse first), FDM the zone scale.
+    rows[2:] = sorted(rows[2:], key=lambda r: float(r["value"]))
+    got = [(r["case"], float(r["value"])) for r in rows]
+    assert got == [("dem_impact_undamped", 0.1), ("dem_impact_undamped", 0.01), ("fdm_lame", 0.5),
+                   ("fdm_lame", 1.0)], got
     for r in rows:
         assert r["status"] == "ok", r
         assert r["error_definition"] and r["reference"], r
