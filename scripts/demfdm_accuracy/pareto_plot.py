@@ -12,7 +12,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 FAMILIES = [("dem_", "DEM verification (closed forms)"), ("fdm_", "FDM verification (closed forms)"),
             ("continuum_column", "fdm_server + continuum_column vs exact cell"),
-            ("unit_cell", "DEM-FDM unit cell vs finest of each ladder")]
+            ("unit_cell/combined", "DEM-FDM unit cell: combined settings vs one reference run"),
+            ("unit_cell", "DEM-FDM unit cell: one knob at a time vs the finest of its ladder")]
+COMBINED = "unit_cell/combined"
 MARKERS = "osD^v<>pXh*"
 
 
@@ -32,6 +34,8 @@ def plot(rows, path, title):
     nrow = math.ceil(len(families) / ncol)
     fig, axes = plt.subplots(nrow, ncol, figsize=(6.4 * ncol, 4.8 * nrow), squeeze=False)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    # Combined settings are long: numbered on the plot, listed in a spare panel (or under the figure).
+    combined = [r for r in rows if r.case == COMBINED and r.measured()]
     for ax, fam in zip(axes.flat, families):
         fam_rows = [r for r in rows if family_of(r.case) == fam and r.measured()]
         positive = [r.error for r in fam_rows if r.error > 0]
@@ -54,7 +58,8 @@ def plot(rows, path, title):
                 ax.scatter([x for x, f in zip(xs, filled) if not f], [y for y, f in zip(ys, filled) if not f],
                            marker=m, facecolors="none", edgecolors=colour, s=28, zorder=3)
                 for r, x, y in zip(pts, xs, ys):
-                    ax.annotate(str(r.value), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=6,
+                    text = f"#{combined.index(r) + 1}" if r in combined else str(r.value)
+                    ax.annotate(text, (x, y), textcoords="offset points", xytext=(3, 3), fontsize=6,
                                 color=colour)
             front = sorted((r for r in fam_rows if r.case == case and r.pareto), key=lambda r: r.time_s)
             if front:
@@ -70,8 +75,17 @@ def plot(rows, path, title):
         ax.set_title(fam, fontsize=9)
         ax.grid(True, which="both", linewidth=0.3, alpha=0.5)
         ax.legend(fontsize=6, loc="best")
-    for ax in list(axes.flat)[len(families):]:
+    spare = list(axes.flat)[len(families):]
+    for ax in spare:
         ax.axis("off")
+    if combined:
+        key = "\n".join(f"#{i + 1}: {r.value}" + (" (reference)" if r.status == "reference" else f": {r.error:.3f}")
+                        for i, r in enumerate(combined))
+        if spare:
+            spare[0].text(0.0, 1.0, "combined settings (error):\n" + key, va="top", ha="left", fontsize=6,
+                          family="monospace", transform=spare[0].transAxes, wrap=True)
+        else:
+            fig.text(0.01, 0.0, key, va="bottom", ha="left", fontsize=5, family="monospace")
     fig.suptitle(title + "\n(circled, step line: Pareto front of each case; hollow on the dotted floor: the "
                  "reference run, error 0)", fontsize=9)
     fig.tight_layout()

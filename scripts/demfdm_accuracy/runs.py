@@ -53,10 +53,12 @@ def timed_run(argv, log_path, timeout_s, env=None):
 
 
 def last_error_line(log_path):
+    """The first "error:" line of a failed run's log: the cause (the orchestrator's closing line only sums up the
+    exit codes); else the last line."""
     with open(log_path, encoding="utf-8", errors="replace") as f:
         lines = [ln.strip() for ln in f if ln.strip()]
-    for line in reversed(lines):
-        if "error" in line.lower():
+    for line in lines:
+        if "error:" in line and "peer reported" not in line:
             return line[-300:]
     return lines[-1][-300:] if lines else ""
 

@@ -15,6 +15,9 @@ def markdown(rows):
              "|---|---|---|---|---|---|---|"]
     for r in rows:
         bound = r["feature"].startswith("any switched-off")
+        if r["cost_on_pct"] != r["cost_on_pct"]:  # NaN: the variant did not run
+            lines.append(f"| {r['side']} | {r['feature']} | - | - | - | - | {r['how']} |")
+            continue
         cost = f"<= {r['cost_on_pct']:.2f} % of a cycle" if bound else f"{r['cost_on_pct']:+.1f} %"
         lines.append(f"| {r['side']} | {r['feature']} | {r['on_us']:.3g} | {r['off_us']:.4g} | {cost} | "
                      f"+-{r['spread_pct']:.1f} % | {r['how']} |")
@@ -46,15 +49,38 @@ def main(argv, repo_root):
     def note(text):
         print(f"[{time.perf_counter() - start:7.1f} s] {text}", file=sys.stderr, flush=True)
 
+    # Rows of a part not measured this time (--no-engines, --no-coupled) are kept from an earlier features.csv.
+    kept = [r for r in _read(out_dir) if (r["side"] == "coupled") == args.no_engines] \
+        if (args.no_engines or args.no_coupled) else []
     rows = []
     try:
         if not args.no_engines:
             rows += engine_rows.rows(engine_rows.measure(bin_dir, args.repetitions, note, args.fdm_min_time))
+            _write(out_dir, rows + kept)
         if not args.no_coupled:
             rows += coupled_rows.measure(repo_root, bin_dir, out_dir, args.coupled_repetitions, note)
     except (RuntimeError, OSError) as e:
         print(f"bench_features: error: {e}", file=sys.stderr)
         return 1
+    rows = (kept + rows) if args.no_engines else (rows + kept)
+    table = _write(out_dir, rows)
+    print(table)
+    return 0
+
+
+def _read(out_dir):
+    path = os.path.join(out_dir, "features.csv")
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        for k in ("on_us", "off_us", "cost_on_pct", "spread_pct"):
+            r[k] = float(r[k]) if r[k] else float("nan")
+    return rows
+
+
+def _write(out_dir, rows):
     with open(os.path.join(out_dir, "features.csv"), "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
@@ -63,5 +89,4 @@ def main(argv, repo_root):
     table = markdown(rows)
     with open(os.path.join(out_dir, "features.md"), "w", encoding="utf-8") as f:
         f.write(table)
-    print(table)
-    return 0
+    return table

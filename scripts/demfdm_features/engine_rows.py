@@ -37,7 +37,9 @@ def _run_one(binary, name, extra):
         raise RuntimeError(f"{os.path.basename(binary)}: no benchmark matches {name}")
     b = results[0]
     scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
-    return b["real_time"] * scale  # s per iteration = per cycle
+    # CPU time, not wall: the benchmarks are single-threaded, and on a shared machine the wall clock also counts
+    # the time the process waited for a core.
+    return b["cpu_time"] * scale  # s per iteration = per cycle
 
 
 def measure(bin_dir, repetitions, note, fdm_min_time):
