@@ -163,6 +163,9 @@ def main(argv, repo_root):
             combos = [unit_cell_case.parse_settings(c) for c in args.combo or []]
             ref = unit_cell_case.parse_settings(args.combo_reference) if args.combo_reference else None
             rows += unit_cell_case.run_case(ctx, ladders, combos, ref)
+        # Notes name run directories relative to DIR (a message may quote an absolute path).
+        for r in rows:
+            r.note = r.note.replace(ctx.out_dir + os.sep, "")
         # Written after every case, so an interrupted ladder keeps what it measured.
         ladder.mark_pareto_fronts(rows)
         ladder.write_csv(rows, os.path.join(ctx.out_dir, "accuracy.csv"))

@@ -50,7 +50,7 @@ def main(argv, repo_root):
         print(f"[{time.perf_counter() - start:7.1f} s] {text}", file=sys.stderr, flush=True)
 
     # Rows of a part not measured this time (--no-engines, --no-coupled) are kept from an earlier features.csv.
-    kept = [r for r in _read(out_dir) if (r["side"] == "coupled") == args.no_engines] \
+    kept = [r for r in _read(out_dir) if (r["side"] == "coupled") == args.no_coupled] \
         if (args.no_engines or args.no_coupled) else []
     rows = []
     try:

@@ -60,7 +60,8 @@ def _run(repo_root, bin_dir, doc, run_dir):
     u1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (u1.ru_utime + u1.ru_stime) - (u0.ru_utime + u0.ru_stime)
     if done.returncode != 0:
-        raise RuntimeError(f"{run_dir}: exit {done.returncode}: {done.stderr[-500:]}")
+        errors = [ln.strip() for ln in done.stderr.splitlines() if "error:" in ln and "peer reported" not in ln]
+        raise RuntimeError(f"exit {done.returncode}: {(errors or [done.stderr.strip()[-300:]])[0]}")
     with open(os.path.join(run_dir, "summary.json"), encoding="utf-8") as f:
         cycles = json.load(f)["cycles"]
     return cpu, cycles
@@ -92,7 +93,7 @@ def measure(repo_root, bin_dir, out_dir, repetitions, note):
                 except RuntimeError as e:
                     # A setting the cell cannot run with (e.g. unstable without the node stiffness) is reported as
                     # such in its row; the other variants go on.
-                    failures[key] = str(e).splitlines()[0][-300:]
+                    failures[key] = str(e)[-300:]
                     note(f"coupled {dict(key)}: failed: {failures[key]}")
                     break
             if key in failures:
