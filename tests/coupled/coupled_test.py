@@ -265,6 +265,39 @@ class ConcurrentRun(CoupledRun):
         self.assertAlmostEqual(h["settlement"][-1], 0.002, places=12)
 
 
+class RampedLoading(unittest.TestCase):
+    def test_footing_speed_ramps_up_over_the_ramp_settlement(self):
+        # loading.ramp_settlement s_r: v(t) = v t / t_r for t < t_r = 2 s_r / v, so the settlement is
+        # v t^2 / (2 t_r) during the ramp, s_r at its end, and s_r + v (t - t_r) after (t from the start of loading).
+        with open(SCENE) as f:
+            text = f.read()
+        self.assertIn("footing_velocity = 0.3\n", text)
+        scene = os.path.join(WORK, "ramped_cell.toml")
+        with open(scene, "w") as f:
+            f.write(text.replace("footing_velocity = 0.3\n", "footing_velocity = 0.3\nramp_settlement = 0.0005\n"))
+        p, out = run_cell("ramped", scene=scene)
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        h = history(os.path.join(out, "results.h5"))
+        v, s_r = 0.3, 0.0005
+        t_r = 2 * s_r / v
+        dt = h["time"][-1] / h["cycle"][-1]
+        moving = np.nonzero(h["settlement"] > 0.0)[0]
+        t0 = h["time"][moving[0] - 1]  # the last row at rest: the loading starts within one history interval
+        t = h["time"] - t0
+        ramp = (t > 0) & (t < t_r)
+        after = (t > t_r) & (h["settlement"] < 0.002 - 1e-9)
+        self.assertGreater(np.count_nonzero(ramp), 5)
+        self.assertGreater(np.count_nonzero(after), 5)
+        # The row spacing bounds how well t0 is known: compare with a tolerance of one interval's travel.
+        slack = v * (h["time"][moving[0]] - t0) + v * dt
+        np.testing.assert_allclose(h["settlement"][ramp], v * t[ramp] ** 2 / (2 * t_r), atol=slack)
+        np.testing.assert_allclose(h["settlement"][after], s_r + v * (t[after] - t_r), atol=slack)
+        # And it is a ramp: over its first quarter the footing travels an eighth of what full speed would
+        # (v (t_r / 4)^2 / (2 t_r) against v t_r / 4).
+        early = ramp & (t < 0.25 * t_r)
+        self.assertLess(np.max(h["settlement"][early]), 0.2 * v * 0.25 * t_r)
+
+
 class FastLoading(unittest.TestCase):
     def test_a_fast_footing_is_reported_not_quasi_static(self):
         # 5 m/s on the small cell: the column's inertial number passes 1e-3 before the overlap detector stops

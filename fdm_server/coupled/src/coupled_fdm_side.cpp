@@ -161,6 +161,15 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
   auto& m = cell_.model;
   const bool load_now = !reached && static_cast<std::int64_t>(cycle) > scene_.loading.settle_cycles;
   double v = load_now ? scene_.loading.footing_velocity : 0.0;
+  if (load_now && scene_.loading.ramp_settlement > 0.0) {
+    // Smooth start: the speed rises linearly in time over the first ramp_settlement of settlement
+    // (t_ramp = 2 s_ramp / v). A footing started at full speed sends a compression wave into the clay with
+    // the impact stress rho v c (c the clay's P-wave speed), tens of kPa at 0.3 m/s, against a static
+    // footing stress of that order in the first millimetres; the ramp keeps the start quasi-static too.
+    const double t_ramp = 2.0 * scene_.loading.ramp_settlement / scene_.loading.footing_velocity;
+    const double t_loading = static_cast<double>(static_cast<std::int64_t>(cycle) - scene_.loading.settle_cycles) * dt_;
+    v *= std::min(1.0, t_loading / t_ramp);
+  }
   // The last loading cycle lands exactly on the target settlement.
   if (v * dt_ > scene_.loading.target_settlement - settlement_) v = (scene_.loading.target_settlement - settlement_) / dt_;
   if (v != footing_velocity_ || session_cycle == 1) {

@@ -111,6 +111,8 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
   s.loading.target_settlement = loading.real("target_settlement", RealRange::open(0.0, 0.5 * s.cell.height));
   s.loading.footing_velocity = loading.real("footing_velocity", RealRange::open(0.0, 10.0));
   s.loading.settle_cycles = loading.integer("settle_cycles", 2000, IntegerRange::closed(0, 100'000'000));
+  s.loading.ramp_settlement =
+      loading.real("ramp_settlement", 0.0, RealRange::closed(0.0, s.loading.target_settlement));
   s.loading.hold_cycles = loading.integer("hold_cycles", 0, IntegerRange::closed(0, 100'000'000));
 
   if (const auto c = root.optional_table("coupling")) {

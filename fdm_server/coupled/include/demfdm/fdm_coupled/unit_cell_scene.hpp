@@ -33,6 +33,7 @@ struct ClaySettings {
 struct LoadingSettings {
   double target_settlement = 0.03;  // m
   double footing_velocity = 0.01;   // m/s (simulated time), downward
+  double ramp_settlement = 0.0;     // m: the speed rises linearly from 0 over this much settlement (0: none)
   std::int64_t settle_cycles = 2000;  // coupled cycles with the footing at rest before loading
   std::int64_t hold_cycles = 0;       // cycles with the footing at rest after the target is reached
 };
