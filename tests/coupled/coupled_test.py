@@ -47,6 +47,17 @@ def concurrent_scene(text, name):
     return path
 
 
+def small_cell_variant(old, new, name):
+    """The small cell with `old` (which must be in it) replaced by `new`, written to WORK/name."""
+    with open(SCENE) as f:
+        text = f.read()
+    assert old in text, old
+    path = os.path.join(WORK, name)
+    with open(path, "w") as f:
+        f.write(text.replace(old, new))
+    return path
+
+
 def history(path, group="/history"):
     with h5py.File(path, "r") as f:
         return {k: f[group][k][()] for k in f[group].keys()}
@@ -269,12 +280,8 @@ class RampedLoading(unittest.TestCase):
     def test_footing_speed_ramps_up_over_the_ramp_settlement(self):
         # loading.ramp_settlement s_r: v(t) = v t / t_r for t < t_r = 2 s_r / v, so the settlement is
         # v t^2 / (2 t_r) during the ramp, s_r at its end, and s_r + v (t - t_r) after (t from the start of loading).
-        with open(SCENE) as f:
-            text = f.read()
-        self.assertIn("footing_velocity = 0.3\n", text)
-        scene = os.path.join(WORK, "ramped_cell.toml")
-        with open(scene, "w") as f:
-            f.write(text.replace("footing_velocity = 0.3\n", "footing_velocity = 0.3\nramp_settlement = 0.0005\n"))
+        scene = small_cell_variant("footing_velocity = 0.3\n", "footing_velocity = 0.3\nramp_settlement = 0.0005\n",
+                                   "ramped_cell.toml")
         p, out = run_cell("ramped", scene=scene)
         self.assertEqual(p.returncode, 0, p.stderr[-3000:])
         h = history(os.path.join(out, "results.h5"))
@@ -302,12 +309,7 @@ class FastLoading(unittest.TestCase):
     def test_a_fast_footing_is_reported_not_quasi_static(self):
         # 5 m/s on the small cell: the column's inertial number passes 1e-3 before the overlap detector stops
         # the run; both verdicts must reach the user.
-        with open(SCENE) as f:
-            text = f.read()
-        self.assertIn("footing_velocity = 0.3", text)
-        scene = os.path.join(WORK, "fast_cell.toml")
-        with open(scene, "w") as f:
-            f.write(text.replace("footing_velocity = 0.3", "footing_velocity = 5.0"))
+        scene = small_cell_variant("footing_velocity = 0.3", "footing_velocity = 5.0", "fast_cell.toml")
         p, out = run_cell("fast", scene=scene)
         with open(os.path.join(out, "dem_summary.json")) as f:
             s = json.load(f)
