@@ -76,7 +76,7 @@ def main():
     print(f"{mode}: a = {a:.4f}, eps = {eps:.3e}: q = {q:.2f} Pa (exact {Meq * eps:.2f}, error {q_err * 100:+.3f} %), "
           f"n = {sc / ss:.4f} (exact {n_exact:.4f}, error {n_err * 100:+.3f} %), final ratio {ratio:.1e}")
     # Monolithic: the same cell in one FDM grid (standalone scene, column zones elastic).
-    mono = os.path.abspath("elastic_monolithic")
+    mono = os.path.abspath(f"elastic_monolithic_{mode}")  # one per test: ctest -j runs both modes at once
     m = subprocess.run([os.path.join(BIN, "fdm_server"), "run",
                         os.path.join(SOURCE, "scenarios", "elastic_unit_cell_monolithic.toml"), "--out", mono, "--quiet"],
                        stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=200)
