@@ -15,6 +15,7 @@
 #include <string>
 
 #include "demfdm/common/exit_codes.hpp"
+#include "demfdm/dem/contact_closed_forms.hpp"
 #include "demfdm/dem/model.hpp"
 
 namespace {
@@ -37,16 +38,10 @@ struct ImpactCase {
   double alpha = 0.0;  // local damping
 };
 
-// Closed forms of VERIFICATION.md ("DEM: single contacts").
 double exact_duration(const ImpactCase& c, double omega) {
-  if (c.alpha > 0.0) return kPi / (2.0 * omega) * (1.0 / std::sqrt(1.0 + c.alpha) + 1.0 / std::sqrt(1.0 - c.alpha));
-  return kPi / (omega * std::sqrt(1.0 - c.beta * c.beta));
+  return demfdm::dem::impact_contact_duration(omega, c.beta, c.alpha);
 }
-
-double exact_restitution(const ImpactCase& c) {
-  if (c.alpha > 0.0) return std::sqrt((1.0 - c.alpha) / (1.0 + c.alpha));
-  return std::exp(-c.beta * kPi / std::sqrt(1.0 - c.beta * c.beta));
-}
+double exact_restitution(const ImpactCase& c) { return demfdm::dem::impact_restitution(c.beta, c.alpha); }
 
 Model make_model(const ImpactCase& c) {
   ModelSettings s;

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "demfdm/dem/contact_closed_forms.hpp"
 #include "demfdm/dem/model.hpp"
 
 namespace demfdm::dem {
@@ -101,15 +102,9 @@ Model disk_wall(const Case& c, double k_contact) {
   return m;
 }
 
-double expected_duration(const Case& c, double omega) {
-  if (c.alpha > 0.0) return kPi / (2.0 * omega) * (1.0 / std::sqrt(1.0 + c.alpha) + 1.0 / std::sqrt(1.0 - c.alpha));
-  return kPi / (omega * std::sqrt(1.0 - c.beta * c.beta));
-}
-
-double expected_restitution(const Case& c) {
-  if (c.alpha > 0.0) return std::sqrt((1.0 - c.alpha) / (1.0 + c.alpha));
-  return std::exp(-c.beta * kPi / std::sqrt(1.0 - c.beta * c.beta));
-}
+// VERIFICATION.md's closed forms (contact_closed_forms.hpp).
+double expected_duration(const Case& c, double omega) { return impact_contact_duration(omega, c.beta, c.alpha); }
+double expected_restitution(const Case& c) { return impact_restitution(c.beta, c.alpha); }
 
 // dt = t_c / kStepsPerContact. Duration error: the leapfrog phase error (omega dt)^2 / 24 plus the
 // interpolated crossings, O(dt^2); with velocity-dependent forces (dashpot, sign of v) evaluated at t - dt/2 the
