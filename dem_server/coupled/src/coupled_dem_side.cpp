@@ -146,27 +146,26 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
   model_->settle(spec.settle_ratio, spec.max_settle_cycles);
   }
   }
+  // The grains' mean diameter (the gradation's mid size): the stiffness floor's spacing and the quasi-static check's d.
+  mean_diameter_ = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
   // Floor of the stiffness reported per node: the stiffness the node would carry with its walls fully
   // covered by grains (kn_wall per grain diameter of tributary length). Without it a node whose first
   // contact forms is still light in the FDM's mass scaling when that contact's force arrives (one cycle late),
   // and the exchange starts to ring.
   {
-    const double mean_diameter = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
     stiffness_floor_.assign(d.node_count(), 0.0);
     for (std::size_t j = 0; j < d.segment_count(); ++j) {
       const auto k = d.segment_boundary[j];
       if (k != protocol::BoundaryKind::kColumnSide && k != protocol::BoundaryKind::kColumnBase) continue;
       const auto a = d.segment_a[j], b = d.segment_b[j];
       const double length = std::hypot(d.node_x[b] - d.node_x[a], d.node_y[b] - d.node_y[a]);
-      const double share = 0.5 * scene_.common.wall.kn * length / mean_diameter;
+      const double share = 0.5 * scene_.common.wall.kn * length / mean_diameter_;
       stiffness_floor_[a] += share;
       stiffness_floor_[b] += share;
     }
   }
   {
-    // For the quasi-static check: the loading plate's nodes and width, and the grains' mean diameter (the
-    // gradation's mid size, as above).
-    mean_diameter_ = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
+    // For the quasi-static check: the loading plate's nodes and width.
     std::vector<char> on_plate(d.node_count(), 0);
     double plate_min = 1e300, plate_max = -1e300;
     for (std::size_t j = 0; j < d.segment_count(); ++j) {
