@@ -1,6 +1,7 @@
 """Parses the XDMF files written by common_xdmf_example and checks them against the HDF5 file.
 
-Run with /usr/bin/python3 (xml.etree from the standard library; h5py from Debian's python3-h5py, optional).
+Run with /usr/bin/python3 (xml.etree from the standard library; h5py from Debian's python3-h5py, which
+scripts/setup.sh installs: without it the check fails rather than compare the XML with nothing).
 Exit status 0 when every check holds, 1 otherwise.
 """
 import os
@@ -44,19 +45,18 @@ def check_file(folder, name, topology, steps, h5):
             kind = NUMBER_KINDS[(item.get("NumberType"), item.get("Precision"))]
             if not os.path.exists(os.path.join(folder, file_name)):
                 fail(f"{name}: data file {file_name} missing")
-            if h5 is not None:
-                if dataset not in h5:
-                    fail(f"{name}: dataset {dataset} missing in {file_name}")
-                if h5[dataset].shape != dims:
-                    fail(f"{name}: {dataset} has shape {h5[dataset].shape}, XML says {dims}")
-                if h5[dataset].dtype.str[1:] != kind:
-                    fail(f"{name}: {dataset} has type {h5[dataset].dtype}, XML says {kind}")
+            if dataset not in h5:
+                fail(f"{name}: dataset {dataset} missing in {file_name}")
+            if h5[dataset].shape != dims:
+                fail(f"{name}: {dataset} has shape {h5[dataset].shape}, XML says {dims}")
+            if h5[dataset].dtype.str[1:] != kind:
+                fail(f"{name}: {dataset} has type {h5[dataset].dtype}, XML says {kind}")
         for attribute in grid.findall("Attribute"):
             rows = int(attribute.find("DataItem").get("Dimensions").split()[0])
             expected = points if attribute.get("Center") == "Node" else cells
             if rows != expected:
                 fail(f"{name}: attribute {attribute.get('Name')} has {rows} rows, grid has {expected}")
-        if topology == "Quadrilateral" and h5 is not None:
+        if topology == "Quadrilateral":
             quads = h5[grid.find("Topology/DataItem").text.split(":", 1)[1]][()]
             if quads.min() < 0 or quads.max() >= points:
                 fail(f"{name}: connectivity outside 0..{points - 1}")
@@ -67,11 +67,10 @@ def check_file(folder, name, topology, steps, h5):
 def main():
     folder = sys.argv[1]
     try:
-        import h5py  # noqa: PLC0415 (optional dependency)
-        h5 = h5py.File(os.path.join(folder, "example.h5"), "r")
-    except ImportError:
-        print("check_xdmf: h5py not available, checking the XML only")
-        h5 = None
+        import h5py  # noqa: PLC0415 (imported here so that its absence is reported as a failed check)
+    except ImportError as e:
+        fail(f"h5py is needed to compare the XDMF files with the HDF5 file ({e}); scripts/setup.sh installs it")
+    h5 = h5py.File(os.path.join(folder, "example.h5"), "r")
     check_file(folder, "particles.xmf", "Polyvertex", 3, h5)
     check_file(folder, "grid.xmf", "Quadrilateral", 3, h5)
     print("check_xdmf: 2 passed, 0 failed")

@@ -6,7 +6,7 @@ target_link_libraries(protocol_conformance PRIVATE demfdm_protocol)
 function(demfdm_add_conformance_test name role transport command)
   add_test(NAME ${name}
     COMMAND protocol_conformance --role ${role} --transport ${transport} --spawn "${command}")
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  set_tests_properties(${name} PROPERTIES LABELS system TIMEOUT 300)
 endfunction()
 
 foreach(transport tcp unix)
@@ -15,12 +15,19 @@ foreach(transport tcp unix)
 endforeach()
 
 # The kit must be able to fail: a DEM side whose loads have the wrong sign fails physics_exchange, and a
-# peer of the wrong role fails the handshake.
-add_test(NAME conformance.kit_catches_reversed_forces
-  COMMAND protocol_conformance --role dem --check physics_exchange --spawn "$<TARGET_FILE:mock_dem> --fault reverse-forces")
-add_test(NAME conformance.kit_catches_wrong_role
-  COMMAND protocol_conformance --role dem --check handshake --kit-io-timeout 5 --spawn "$<TARGET_FILE:mock_fdm>")
-set_tests_properties(conformance.kit_catches_reversed_forces conformance.kit_catches_wrong_role PROPERTIES WILL_FAIL TRUE TIMEOUT 60)
+# peer of the wrong role fails the handshake. Each must fail the way the kit reports a failed check (that
+# check's FAIL line, the count of failures, exit code 1), not by crashing.
+function(demfdm_add_kit_failure_test name check)
+  add_test(NAME ${name}
+    COMMAND /usr/bin/python3 ${DEMFDM_EXPECT_EXIT_AND_OUTPUT} --exit-code 1
+            --stdout-regex "^FAIL +${check} " --stdout-regex "^0 passed, 1 failed$"
+            -- $<TARGET_FILE:protocol_conformance> --role dem --check ${check} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS system TIMEOUT 60)
+endfunction()
+demfdm_add_kit_failure_test(conformance.kit_catches_reversed_forces physics_exchange
+                            --spawn "$<TARGET_FILE:mock_dem> --fault reverse-forces")
+demfdm_add_kit_failure_test(conformance.kit_catches_wrong_role handshake
+                            --kit-io-timeout 5 --spawn "$<TARGET_FILE:mock_fdm>")
 
 # The real servers and the continuum stand-in, over both stream transports (each test its own output folder,
 # so parallel ctest runs do not share HDF5 files).
@@ -44,7 +51,7 @@ function(demfdm_add_mpi_conformance_test name role check)
   add_test(NAME ${name}
     COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:protocol_conformance> --role ${role}
             --connect mpi:// --check ${check} : ${MPIEXEC_NUMPROC_FLAG} 1 ${ARGN} --listen mpi://)
-  set_tests_properties(${name} PROPERTIES TIMEOUT 120 ENVIRONMENT "${demfdm_conformance_mpi_environment}")
+  set_tests_properties(${name} PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT "${demfdm_conformance_mpi_environment}")
 endfunction()
 foreach(check handshake orderly_shutdown physics_exchange)
   demfdm_add_mpi_conformance_test(conformance.mock_dem.mpi.${check} dem ${check} $<TARGET_FILE:mock_dem>)

@@ -4,7 +4,7 @@ add_executable(fdm_tests ${fdm_test_sources})
 target_link_libraries(fdm_tests PRIVATE demfdm_fdm demfdm_fdm_runner GTest::gtest_main)
 target_compile_definitions(fdm_tests PRIVATE DEMFDM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 include(GoogleTest)
-gtest_discover_tests(fdm_tests TEST_PREFIX "fdm." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(fdm_tests TEST_PREFIX "fdm." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
 
 # Command-line contract of `fdm_server run`: exit 2 for a bad scene, 1 for an instability, 0 for a good run.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unstable_scene.toml
@@ -50,3 +50,5 @@ add_test(NAME fdm.cli.instability_exits_1
                  $<TARGET_FILE:fdm_server> ${CMAKE_CURRENT_BINARY_DIR}/unstable_scene.toml ${CMAKE_CURRENT_BINARY_DIR}/cli_out_unstable)
 add_test(NAME fdm.cli.patch_scene_exits_0
          COMMAND $<TARGET_FILE:fdm_server> run ${PROJECT_SOURCE_DIR}/scenarios/fdm_patch.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_out_patch --quiet)
+set_tests_properties(fdm.cli.missing_scene_exits_2 fdm.cli.instability_exits_1 fdm.cli.patch_scene_exits_0
+                     PROPERTIES LABELS system TIMEOUT 30)

@@ -33,4 +33,4 @@ add_test(NAME protocol.fuzz_frame_decoder
   COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1
           sh -c "rm -rf corpus && mkdir -p corpus && cp ${CMAKE_SOURCE_DIR}/protocol/vectors/valid/*.bin ${CMAKE_SOURCE_DIR}/protocol/vectors/invalid/*.bin corpus/ && ${fuzz_binary} -max_total_time=60 -rss_limit_mb=2048 -max_len=65536 -seed=1 -print_final_stats=1 corpus"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(protocol.fuzz_frame_decoder PROPERTIES TIMEOUT 180)
+set_tests_properties(protocol.fuzz_frame_decoder PROPERTIES LABELS fuzz TIMEOUT 180)

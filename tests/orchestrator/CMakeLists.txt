@@ -6,7 +6,7 @@ file(MAKE_DIRECTORY ${demfdm_orchestrator_scratch})
 
 set(demfdm_orchestrator_tests
   TomlWriterTest ProgressDisplayTest MockRunTest PeerLossTest HungPeerTest InterruptTest BadInputTest
-  ServerValidationTest ProgressRunTest ResumeTest OrphanTest PlotStepTest)
+  ServerValidationTest ProgressRunTest TerminalProgressTest ResumeTest OrphanTest PlotStepTest)
 foreach(test_class IN LISTS demfdm_orchestrator_tests)
   add_test(NAME orchestrator.${test_class}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/orchestrator_test.py
@@ -14,8 +14,12 @@ foreach(test_class IN LISTS demfdm_orchestrator_tests)
                    --mock-dem $<TARGET_FILE:mock_dem> --mock-fdm $<TARGET_FILE:mock_fdm>
                    --scratch ${demfdm_orchestrator_scratch} ${test_class}
            WORKING_DIRECTORY ${demfdm_orchestrator_scratch})
-  set_tests_properties(orchestrator.${test_class} PROPERTIES TIMEOUT 60)
+  set_tests_properties(orchestrator.${test_class} PROPERTIES LABELS system TIMEOUT 60 SKIP_RETURN_CODE 77)
 endforeach()
+# These two also launch a run as one mpirun job (--transport mpi).
+set_tests_properties(orchestrator.MockRunTest orchestrator.PeerLossTest PROPERTIES LABELS mpi)
+# These two call the orchestrator's pure parts in process: nothing is started.
+set_tests_properties(orchestrator.TomlWriterTest orchestrator.ProgressDisplayTest PROPERTIES LABELS unit)
 
 # The contract with our own servers, where they are built in this tree.
 if(TARGET dem_server AND TARGET fdm_server AND TARGET continuum_column)
@@ -27,5 +31,5 @@ if(TARGET dem_server AND TARGET fdm_server AND TARGET continuum_column)
                    --bin-dir $<TARGET_FILE_DIR:fdm_server> --continuum-column $<TARGET_FILE:continuum_column>
                    --source-dir ${CMAKE_SOURCE_DIR} RealServerTest
            WORKING_DIRECTORY ${demfdm_orchestrator_scratch})
-  set_tests_properties(orchestrator.RealServerTest PROPERTIES TIMEOUT 60)
+  set_tests_properties(orchestrator.RealServerTest PROPERTIES LABELS system TIMEOUT 60 SKIP_RETURN_CODE 77)
 endif()

@@ -21,6 +21,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 FAKE = os.path.join(HERE, "fake_server.py")
 TINY = os.path.join(HERE, "tiny_scenario.toml")
 CONFIG = argparse.Namespace()
+SKIPPED_EXIT_CODE = 77  # the ctest entries' SKIP_RETURN_CODE
 
 
 def load_package():
@@ -561,9 +562,16 @@ class ProgressRunTest(ScratchTestCase):
         self.assertIn("fake fdm: complete", log)
 
 
+class TerminalProgressTest(ScratchTestCase):
+    """The progress line on a terminal: needs a pseudo-terminal, which some containers and CI runners lack
+    (then skipped, and ctest reports it skipped with the reason)."""
+
     def test_terminal_gets_one_line_redrawn_in_place(self):
         import pty
-        primary, secondary = pty.openpty()
+        try:
+            primary, secondary = pty.openpty()
+        except OSError as e:
+            self.skipTest(f"no pseudo-terminal on this machine: {e}")
         started = time.monotonic()
         run = subprocess.Popen([CONFIG.demfdm, "run", TINY, "--out", self.out, "--dem-cmd", f"{FAKE} --role dem",
                                 "--fdm-cmd", f"{FAKE} --role fdm --cycles 300 --progress 1 --cycle-time 0.005",
@@ -695,7 +703,12 @@ def main():
     parser.add_argument("--source-dir", help="the repository (for its scenarios/)")
     known, rest = parser.parse_known_args()
     vars(CONFIG).update(vars(known))
-    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
+    program = unittest.main(argv=[sys.argv[0]] + rest, verbosity=2, exit=False)
+    result = program.result
+    if not result.wasSuccessful():
+        sys.exit(1)
+    # Every test that ran was skipped (the reason is printed above): ctest's SKIP_RETURN_CODE.
+    sys.exit(SKIPPED_EXIT_CODE if result.testsRun > 0 and len(result.skipped) == result.testsRun else 0)
 
 
 if __name__ == "__main__":
