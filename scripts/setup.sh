@@ -17,6 +17,7 @@ PACKAGES=(
   libbenchmark-dev         # Google Benchmark
   clang-14 libclang-rt-14-dev        # libFuzzer target for the frame decoder
   python3-matplotlib python3-h5py python3-numpy   # plot scripts (run under /usr/bin/python3)
+  python3-tomli-w          # TOML writer of the orchestrator (scenario files of --quick runs and sweeps)
 )
 
 missing=()

@@ -2,14 +2,9 @@
 import os
 import resource
 import subprocess
-import sys
 import time
 
-SCRIPTS_DIR = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
-if SCRIPTS_DIR not in sys.path:
-    sys.path.insert(0, SCRIPTS_DIR)
-
-from demfdm_orchestrator import toml_writer  # noqa: E402
+import tomli_w
 
 
 class RunOutcome:
@@ -93,7 +88,7 @@ def write_scenario(document, path, header):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w", encoding="utf-8") as f:
         f.write("".join(f"# {line}\n" for line in header.splitlines()) + "\n")
-        f.write(toml_writer.dumps(document))
+        f.write(tomli_w.dumps(document))
 
 
 def deep_copy(value):
@@ -121,7 +116,7 @@ def save_outcome(run_dir, outcome):
 def reusable_outcome(run_dir, path, document, header):
     """The recorded outcome of an earlier run of exactly this variant in run_dir, or None."""
     import json
-    text = "".join(f"# {line}\n" for line in header.splitlines()) + "\n" + toml_writer.dumps(document)
+    text = "".join(f"# {line}\n" for line in header.splitlines()) + "\n" + tomli_w.dumps(document)
     try:
         with open(path, encoding="utf-8") as f:
             same = f.read() == text

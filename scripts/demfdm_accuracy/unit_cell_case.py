@@ -25,6 +25,7 @@ import os
 
 import h5py
 import numpy as np
+import tomli_w
 
 from . import runs
 from .ladder import Row
@@ -126,7 +127,7 @@ class UnitCellLadder:
         s = runs.deep_copy(self.base)
         for knob, value in settings:
             apply_knob(s, knob, value)
-        key = runs.toml_writer.dumps(s)
+        key = tomli_w.dumps(s)
         if key in self.done:
             return self.done[key]
         run_dir = os.path.join(self.ctx.out_dir, "runs", CASE, run_name)

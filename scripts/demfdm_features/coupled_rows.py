@@ -18,7 +18,8 @@ SCRIPTS_DIR = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 if SCRIPTS_DIR not in sys.path:
     sys.path.insert(0, SCRIPTS_DIR)
 
-from demfdm_orchestrator import scenario_file, toml_writer  # noqa: E402
+import tomli_w  # noqa: E402
+from demfdm_orchestrator import scenario_file  # noqa: E402
 
 # (feature, overrides with the feature on, overrides with it off); {} is the scenario as it is.
 VARIANTS = [
@@ -52,7 +53,7 @@ def _run(repo_root, bin_dir, doc, run_dir):
     os.makedirs(run_dir, exist_ok=True)
     path = os.path.join(run_dir, "variant.toml")
     with open(path, "w", encoding="utf-8") as f:
-        f.write(toml_writer.dumps(doc))
+        f.write(tomli_w.dumps(doc))
     argv = [sys.executable, os.path.join(repo_root, "scripts", "demfdm"), "run", path, "--out", run_dir,
             "--no-plots", "--no-untreated", "--bin-dir", bin_dir, "--transport", "unix"]
     u0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -82,7 +83,7 @@ def measure(repo_root, bin_dir, out_dir, repetitions, note):
                 continue
             walls = []
             for fraction in (4.0, 1.0):
-                doc = tomllib.loads(toml_writer.dumps(base))  # a deep copy
+                doc = tomllib.loads(tomli_w.dumps(base))  # a deep copy
                 for k, v in overrides.items():
                     _set(doc, k, v)
                 doc["loading"]["target_settlement"] = target * fraction

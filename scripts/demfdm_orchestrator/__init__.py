@@ -2,7 +2,7 @@
 
 cli                the command line (run, resume, validate) and the order of the steps
 scenario_file      reading the scenario, [quick] overrides, DIR/scenario.toml
-toml_writer        TOML text for what tomllib reads
+toml_inline        one value as one line of TOML (documents are written with tomli_w)
 server_validation  `dem_server validate SCENE` / `fdm_server validate SCENE`
 coupled_run        transports, command lines, DIR/session.token, DIR/pids.json, launching the pair
 sides              a running side: a child process, or an MPI rank

@@ -12,8 +12,10 @@ import os
 import shutil
 import tomllib
 
-from . import toml_writer
+import tomli_w
+
 from .errors import OrchestratorError
+from .toml_inline import inline_value
 
 QUICK_TABLE = "quick"
 
@@ -107,10 +109,10 @@ def run_scenario_text(source, scenario, quick):
     if not overrides:
         return None, (f"{source} has no [quick] table: running it at full size" if quick else None)
     effective = apply_overrides(scenario, overrides, source)
-    listed = ", ".join(f"{'.'.join(p)} = {toml_writer.format_value(v)}" for p, v in overrides)
+    listed = ", ".join(f"{'.'.join(p)} = {inline_value(v)}" for p, v in overrides)
     header = (f"# Written by demfdm run --quick from {source}\n"
               f"# with its [quick] overrides applied: {listed}\n\n")
-    return header + toml_writer.dumps(effective), f"quick run: {listed}"
+    return header + tomli_w.dumps(effective), f"quick run: {listed}"
 
 
 def write_run_scenario(source, text, destination):

@@ -29,7 +29,10 @@ import sys
 import tempfile
 import tomllib
 
-from . import coupled_run, scenario_file, server_validation, toml_writer
+import tomli_w
+
+from . import coupled_run, scenario_file, server_validation
+from .toml_inline import inline_value
 from .errors import EXIT_OK, EXIT_PEER_ERROR, EXIT_RUNTIME_FAILURE, EXIT_USAGE_ERROR, OrchestratorError
 
 PLAN_FILE = "sweep_plan.toml"
@@ -57,7 +60,7 @@ def _error(source, message):
 def _grid_name(combination):
     parts = []
     for path, value in combination:
-        text = toml_writer.format_value(value).strip('"')
+        text = inline_value(value).strip('"')
         parts.append(f"{path[-1]}-{text}")
     return re.sub(r"[^A-Za-z0-9._+=-]+", "_", "_".join(parts)).strip("_") or "base"
 
@@ -124,16 +127,16 @@ def make_variant_texts(sweep_path, base, quick, variants):
     scenario = scenario_file.load_scenario(base)
     quick_list = scenario_file.quick_overrides(scenario, base) if quick else []
     effective_base = scenario_file.apply_overrides(scenario, quick_list, base)
-    listed_quick = ", ".join(f"{'.'.join(p)} = {toml_writer.format_value(v)}" for p, v in quick_list)
+    listed_quick = ", ".join(f"{'.'.join(p)} = {inline_value(v)}" for p, v in quick_list)
     for v in variants:
         effective = scenario_file.apply_overrides(effective_base, v.overrides, sweep_path,
                                                   what=f"variant '{v.name}' (base {os.path.basename(base)}):")
-        listed = ", ".join(f"{'.'.join(p)} = {toml_writer.format_value(x)}" for p, x in v.overrides) or "none"
+        listed = ", ".join(f"{'.'.join(p)} = {inline_value(x)}" for p, x in v.overrides) or "none"
         header = f"# Written by demfdm sweep from {sweep_path}: variant '{v.name}' of {base}\n"
         if quick_list:
             header += f"# with its [quick] overrides applied: {listed_quick}\n"
         header += f"# and the variant's overrides: {listed}\n\n"
-        v.text = header + toml_writer.dumps(effective)
+        v.text = header + tomli_w.dumps(effective)
 
 
 def validate_variants(variants, commands, note, out_dir):
@@ -175,14 +178,14 @@ def write_sweep_files(out_dir, variants, io_timeout, sweep_path):
         coupled_run.write_session_token(os.path.join(folder, "session.token"))
         dotted = v.dotted()
         plan["variant"].append({"name": v.name,
-                                "values": [toml_writer.format_value(dotted[k]) if k in dotted else "" for k in keys]})
+                                "values": [inline_value(dotted[k]) if k in dotted else "" for k in keys]})
     stale = os.path.join(out_dir, TABLE_FILE)
     if os.path.exists(stale):
         os.unlink(stale)  # an earlier sweep's table must not pass for this one's
     path = os.path.join(out_dir, PLAN_FILE)
     with open(path + ".tmp", "w", encoding="utf-8") as f:
         f.write("# Written by demfdm sweep: what build/bin/demfdm_sweep runs (one row of sweep.csv per variant)\n")
-        f.write(toml_writer.dumps(plan))
+        f.write(tomli_w.dumps(plan))
     os.replace(path + ".tmp", path)
     return path
 

@@ -1,10 +1,10 @@
 """A scenario with some dotted keys set: the base scenario (parsed with tomllib) plus overrides, written back as
-TOML with the orchestrator's serializer. Unlike a [quick] table, an override may add a key the base leaves at
+TOML with tomli_w. Unlike a [quick] table, an override may add a key the base leaves at
 its default (e.g. coupling.time_step_safety); the servers' validation still rejects a key they do not know."""
 import copy
 import tomllib
 
-from demfdm_orchestrator import toml_writer
+import tomli_w
 
 
 def load(path):
@@ -38,4 +38,4 @@ def get(scenario, dotted, default=None):
 def write(scenario, path, header):
     with open(path, "w", encoding="utf-8") as f:
         f.write(header)
-        f.write(toml_writer.dumps(scenario))
+        f.write(tomli_w.dumps(scenario))

@@ -1,11 +1,11 @@
-# Orchestrator layer: scripts/demfdm (Python, standard library only, run by Debian's /usr/bin/python3) against
-# the mock sides, which speak the real protocol, and against fake_server.py, which plays our own servers
+# Orchestrator layer: scripts/demfdm (Python: the standard library and tomli_w, run by Debian's /usr/bin/python3)
+# against the mock sides, which speak the real protocol, and against fake_server.py, which plays our own servers
 # (validate subcommand, progress lines, --resume, Ctrl-C behaviour). One CTest entry per test class.
 set(demfdm_orchestrator_scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch)
 file(MAKE_DIRECTORY ${demfdm_orchestrator_scratch})
 
 set(demfdm_orchestrator_tests
-  TomlWriterTest ProgressDisplayTest MockRunTest PeerLossTest HungPeerTest InterruptTest BadInputTest
+  ScenarioTomlTest ProgressDisplayTest MockRunTest PeerLossTest HungPeerTest InterruptTest BadInputTest
   ServerValidationTest ProgressRunTest TerminalProgressTest ResumeTest OrphanTest PlotStepTest)
 foreach(test_class IN LISTS demfdm_orchestrator_tests)
   add_test(NAME orchestrator.${test_class}
@@ -19,7 +19,7 @@ endforeach()
 # These two also launch a run as one mpirun job (--transport mpi).
 set_tests_properties(orchestrator.MockRunTest orchestrator.PeerLossTest PROPERTIES LABELS mpi)
 # These two call the orchestrator's pure parts in process: nothing is started.
-set_tests_properties(orchestrator.TomlWriterTest orchestrator.ProgressDisplayTest PROPERTIES LABELS unit)
+set_tests_properties(orchestrator.ScenarioTomlTest orchestrator.ProgressDisplayTest PROPERTIES LABELS unit)
 
 # The contract with our own servers, where they are built in this tree.
 if(TARGET dem_server AND TARGET fdm_server AND TARGET continuum_column)

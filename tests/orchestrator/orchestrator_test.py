@@ -17,6 +17,8 @@ import time
 import tomllib
 import unittest
 
+import tomli_w
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 FAKE = os.path.join(HERE, "fake_server.py")
 TINY = os.path.join(HERE, "tiny_scenario.toml")
@@ -29,9 +31,25 @@ def load_package():
     sys.path.insert(0, os.path.dirname(os.path.abspath(CONFIG.demfdm)))
     import demfdm_orchestrator.progress_display as progress_display
     import demfdm_orchestrator.scenario_file as scenario_file
-    import demfdm_orchestrator.toml_writer as toml_writer
+    import demfdm_orchestrator.toml_inline as toml_inline
     from demfdm_orchestrator.errors import OrchestratorError
-    return toml_writer, scenario_file, progress_display, OrchestratorError
+    return toml_inline, scenario_file, progress_display, OrchestratorError
+
+
+def scenarios_dir():
+    """The repository's scenarios/ (beside scripts/, where --demfdm is)."""
+    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(CONFIG.demfdm))), "scenarios")
+
+
+def leaves(document, path=()):
+    """{key path: value} of every value that is not a table (arrays, arrays of tables included)."""
+    out = {}
+    for key, value in document.items():
+        if isinstance(value, dict):
+            out.update(leaves(value, path + (key,)))
+        else:
+            out[path + (key,)] = value
+    return out
 
 
 class ScratchTestCase(unittest.TestCase):
@@ -89,12 +107,15 @@ class ScratchTestCase(unittest.TestCase):
         return path
 
 
-class TomlWriterTest(unittest.TestCase):
+class ScenarioTomlTest(unittest.TestCase):
+    """The scenario files the orchestrator writes (tomli_w) read back to the values it meant, and a [quick]
+    table or a sweep variant changes exactly its keys."""
+
     def setUp(self):
-        self.toml_writer, self.scenario_file, _, self.OrchestratorError = load_package()
+        self.toml_inline, self.scenario_file, _, self.OrchestratorError = load_package()
 
     def round_trip(self, document):
-        text = self.toml_writer.dumps(document)
+        text = tomli_w.dumps(document)
         self.assertEqual(tomllib.loads(text), document, text)
 
     def test_scalars_and_strings(self):
@@ -105,8 +126,9 @@ class TomlWriterTest(unittest.TestCase):
 
     def test_doubles_are_exact(self):
         values = [0.1 * k for k in range(50)] + [1.0 / 3.0, 2.0 / 7.0, 1e-5, 6.02214076e23]
-        text = self.toml_writer.dumps({"v": values})
+        text = tomli_w.dumps({"v": values})
         self.assertEqual([v.hex() for v in tomllib.loads(text)["v"]], [v.hex() for v in values])
+        self.assertEqual(tomllib.loads(f"v = {self.toml_inline.inline_value(values)}")["v"], values)
 
     def test_nesting(self):
         self.round_trip({"title": "t",
@@ -120,6 +142,57 @@ class TomlWriterTest(unittest.TestCase):
     def test_datetimes(self):
         doc = tomllib.loads("d = 1979-05-27\nt = 07:32:00\ndt = 1979-05-27T07:32:00Z\nl = 1979-05-27T07:32:00\n")
         self.round_trip(doc)
+
+    def test_inline_value_is_one_line_that_reads_back(self):
+        doc = tomllib.loads("d = 1979-05-27T07:32:00Z")
+        for value in (0.2, -0.0, 1e-300, float("inf"), 7, True, "a \"b\" \\ \t\n\u00e9", doc["d"], [], [1, [2.5, "x"]],
+                      {"column_length": 0.2, "odd key": {"z": [1, 2]}}, [{"p": 1}, {"q": "r"}]):
+            text = self.toml_inline.inline_value(value)
+            self.assertNotIn("\n", text)
+            self.assertEqual(tomllib.loads(f"v = {text}")["v"], value, text)
+        self.assertEqual(self.toml_inline.inline_value("L200"), '"L200"')  # sweep variant names strip the quotes
+
+    def test_shipped_quick_scenarios_change_exactly_their_quick_keys(self):
+        folder = scenarios_dir()
+        checked = 0
+        for name in sorted(os.listdir(folder)):
+            path = os.path.join(folder, name)
+            with open(path, "rb") as f:
+                scenario = tomllib.load(f)
+            if not isinstance(scenario.get(self.scenario_file.QUICK_TABLE), dict):
+                continue  # no [quick] table (a sweep file's `quick = true` is not one)
+            expected = leaves({k: v for k, v in scenario.items() if k != self.scenario_file.QUICK_TABLE})
+            overrides = dict(self.scenario_file.quick_overrides(scenario, path))
+            self.assertTrue(overrides, name)
+            for key, value in overrides.items():
+                self.assertIn(key, expected, name)
+                expected[key] = value
+            text, _ = self.scenario_file.run_scenario_text(path, scenario, quick=True)
+            self.assertEqual(leaves(tomllib.loads(text)), expected, name)
+            checked += 1
+        self.assertGreaterEqual(checked, 1, f"no scenario with a [quick] table in {folder}")
+
+    def test_shipped_sweep_variants_change_exactly_their_keys(self):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(CONFIG.demfdm)))
+        from demfdm_orchestrator import sweep
+        folder = scenarios_dir()
+        sweeps = sorted(n for n in os.listdir(folder) if n.startswith("sweep_") and n.endswith(".toml"))
+        self.assertTrue(sweeps, f"no sweep file in {folder}")
+        for name in sweeps:
+            path = os.path.join(folder, name)
+            base, quick, _, variants = sweep.read_sweep(path)
+            sweep.make_variant_texts(path, base, quick, variants)
+            with open(base, "rb") as f:
+                scenario = tomllib.load(f)
+            start = leaves({k: v for k, v in scenario.items() if k != self.scenario_file.QUICK_TABLE})
+            if quick:
+                start.update(self.scenario_file.quick_overrides(scenario, base))
+            for variant in variants:
+                expected = dict(start)
+                for key, value in variant.overrides:
+                    self.assertIn(key, expected, f"{name}: {variant.name}")
+                    expected[key] = value
+                self.assertEqual(leaves(tomllib.loads(variant.text)), expected, f"{name}: {variant.name}")
 
     def test_quick_overrides_apply_and_drop_the_quick_table(self):
         with open(TINY, "rb") as f:
@@ -636,7 +709,6 @@ class RealServerTest(ScratchTestCase):
         super().setUp()
         if not (CONFIG.bin_dir and CONFIG.continuum_column and CONFIG.source_dir):
             self.skipTest("needs --bin-dir, --continuum-column and --source-dir")
-        self.toml_writer = load_package()[0]
 
     def scenario(self, name, changes):
         """scenarios/NAME with dotted keys changed; a key that is gone from the scenario fails the test."""
@@ -649,7 +721,7 @@ class RealServerTest(ScratchTestCase):
                 table = table[part]
             self.assertIn(leaf, table, f"scenarios/{name} has no key {dotted}")
             table[leaf] = value
-        return self.write_scenario(self.toml_writer.dumps(document))
+        return self.write_scenario(tomli_w.dumps(document))
 
     def test_fdm_server_progress_and_interrupt(self):
         # Held for ten million cycles after the target: only Ctrl-C ends this run in time.
