@@ -731,10 +731,11 @@ class RealServerTest(ScratchTestCase):
                                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         lines = []
         try:
-            # Wait for the first progress line: by then fdm_server has its stop handler installed.
+            # Wait for the progress line of the target (the hold starts there): by then fdm_server has its stop
+            # handler installed, however slowly a loaded machine got it there.
             for line in run.stderr:
                 lines.append(line)
-                if line.startswith("demfdm: settlement"):
+                if line.startswith("demfdm: settlement") and "(100.0 %)" in line:
                     break
             time.sleep(0.5)
             run.send_signal(signal.SIGINT)
