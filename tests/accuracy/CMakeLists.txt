@@ -3,5 +3,5 @@
 add_test(NAME accuracy.TinyLadderErrorFallsWithRefinement
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tiny_ladder_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(accuracy.TinyLadderErrorFallsWithRefinement PROPERTIES LABELS system TIMEOUT 120
+set_tests_properties(accuracy.TinyLadderErrorFallsWithRefinement PROPERTIES LABELS system TIMEOUT 60
   ENVIRONMENT "DEMFDM_SOURCE_DIR=${CMAKE_SOURCE_DIR};DEMFDM_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

@@ -6,7 +6,7 @@ target_link_libraries(protocol_conformance PRIVATE demfdm_protocol)
 function(demfdm_add_conformance_test name role transport command)
   add_test(NAME ${name}
     COMMAND protocol_conformance --role ${role} --transport ${transport} --spawn "${command}")
-  set_tests_properties(${name} PROPERTIES LABELS system TIMEOUT 300)
+  set_tests_properties(${name} PROPERTIES LABELS system TIMEOUT 60)
 endfunction()
 
 foreach(transport tcp unix)
@@ -39,6 +39,8 @@ foreach(transport tcp unix)
   if(TARGET dem_server)
     set(out ${CMAKE_CURRENT_BINARY_DIR}/dem_server_${transport})
     demfdm_add_conformance_test(conformance.dem_server.${transport} dem ${transport} "$<TARGET_FILE:dem_server> --out ${out}")
+    # Each check starts dem_server afresh, which builds its default column: about 90 s under load.
+    set_tests_properties(conformance.dem_server.${transport} PROPERTIES TIMEOUT 300)
   endif()
 endforeach()
 

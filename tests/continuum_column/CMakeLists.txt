@@ -18,5 +18,5 @@ add_test(NAME coupled.ElasticCellMatchesExactSolutionConcurrent
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/elastic_coupling_test.py --mode concurrent
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(coupled.ElasticCellMatchesExactSolution coupled.ElasticCellMatchesExactSolutionConcurrent
-  PROPERTIES LABELS system TIMEOUT 300
+  PROPERTIES LABELS system TIMEOUT 60
   ENVIRONMENT "DEMFDM_SOURCE_DIR=${CMAKE_SOURCE_DIR};DEMFDM_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

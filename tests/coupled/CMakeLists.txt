@@ -9,8 +9,12 @@ foreach(suite CoupledRun ConcurrentRun RampedLoading FastLoading SwappedSide Kil
   add_test(NAME coupled.${suite}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/coupled_test.py -v ${suite}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(coupled.${suite} PROPERTIES ENVIRONMENT "${coupled_env}" LABELS system TIMEOUT 600)
+  set_tests_properties(coupled.${suite} PROPERTIES ENVIRONMENT "${coupled_env}" LABELS system TIMEOUT 60)
 endforeach()
 # These two also run the pair as one mpirun job (--transport mpi).
 set_tests_properties(coupled.CoupledRun coupled.ConcurrentRun PROPERTIES LABELS mpi)
+# About three times what they took on the 2-core machine under load (53, 141 and 96 s).
+set_tests_properties(coupled.CoupledRun PROPERTIES TIMEOUT 180)
+set_tests_properties(coupled.ConcurrentRun PROPERTIES TIMEOUT 450)
+set_tests_properties(coupled.CheckpointResume PROPERTIES TIMEOUT 300)
 # The coupled suites share the servers' binaries only; each writes its own folders.

@@ -3,6 +3,6 @@ file(GLOB demfdm_dem_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_executable(dem_tests ${demfdm_dem_test_sources})
 target_link_libraries(dem_tests PRIVATE demfdm_dem demfdm_dem_runner GTest::gtest_main)
 include(GoogleTest)
-gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
+gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine TIMEOUT 120)
 # The shipped scenes are run by scene_files_test.cpp.
 target_compile_definitions(dem_tests PRIVATE DEMFDM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")

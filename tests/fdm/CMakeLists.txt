@@ -4,7 +4,7 @@ add_executable(fdm_tests ${fdm_test_sources})
 target_link_libraries(fdm_tests PRIVATE demfdm_fdm demfdm_fdm_runner GTest::gtest_main)
 target_compile_definitions(fdm_tests PRIVATE DEMFDM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 include(GoogleTest)
-gtest_discover_tests(fdm_tests TEST_PREFIX "fdm." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
+gtest_discover_tests(fdm_tests TEST_PREFIX "fdm." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine TIMEOUT 180)
 
 # Command-line contract of `fdm_server run`: exit 2 for a bad scene, 1 for an instability, 0 for a good run.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unstable_scene.toml

@@ -4,4 +4,4 @@ add_executable(fdm_coupled_tests ${fdm_coupled_test_sources})
 target_link_libraries(fdm_coupled_tests PRIVATE demfdm_fdm_coupled GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(fdm_coupled_tests TEST_PREFIX "fdm_coupled." DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS unit)
+                     PROPERTIES LABELS unit TIMEOUT 60)

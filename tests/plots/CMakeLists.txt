@@ -7,6 +7,8 @@ foreach(test_class PlotsOfCoupledRun MockDemSide UntreatedSkipped MeasuredCsv)
                    --source-dir ${CMAKE_SOURCE_DIR} --bin-dir ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    --work-dir ${demfdm_plots_work}/${test_class} ${test_class}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(plots.${test_class} PROPERTIES LABELS system TIMEOUT 300
+  set_tests_properties(plots.${test_class} PROPERTIES LABELS system TIMEOUT 120
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+# The coupled run and every figure of it: about 150 s under load.
+set_tests_properties(plots.PlotsOfCoupledRun PROPERTIES TIMEOUT 450)

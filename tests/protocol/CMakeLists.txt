@@ -6,5 +6,8 @@ add_executable(test_protocol_codec test_codec.cpp test_vectors.cpp test_crc32c.c
 target_link_libraries(test_protocol_codec PRIVATE demfdm_protocol GTest::gtest_main)
 target_compile_definitions(test_protocol_codec PRIVATE DEMFDM_VECTORS_DIR="${CMAKE_SOURCE_DIR}/protocol/vectors")
 include(GoogleTest)
-gtest_discover_tests(test_protocol_codec TEST_PREFIX "protocol." DISCOVERY_TIMEOUT 30
-                     PROPERTIES LABELS engine)
+gtest_discover_tests(test_protocol_codec TEST_PREFIX "protocol." DISCOVERY_TIMEOUT 30 TEST_FILTER "-*StreamDeadline*"
+                     PROPERTIES LABELS engine TIMEOUT 60)
+# The stream deadline tests read frames over loopback TCP and Unix sockets: the system tier.
+gtest_discover_tests(test_protocol_codec TEST_PREFIX "protocol." DISCOVERY_TIMEOUT 30 TEST_FILTER "*StreamDeadline*"
+                     PROPERTIES LABELS system TIMEOUT 60)

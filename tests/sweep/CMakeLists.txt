@@ -10,7 +10,9 @@ foreach(suite SweepMatchesSingleRuns SweepFileForms InvalidVariant UnstableVaria
   add_test(NAME sweep.${suite}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py -v ${suite}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(sweep.${suite} PROPERTIES ENVIRONMENT "${sweep_env}" LABELS mpi TIMEOUT 300)
+  set_tests_properties(sweep.${suite} PROPERTIES ENVIRONMENT "${sweep_env}" LABELS mpi TIMEOUT 90)
 endforeach()
+# Three sweeps under mpirun (58 s under load); the test's own limit per sweep is 240 s.
+set_tests_properties(sweep.SweepMatchesSingleRuns PROPERTIES TIMEOUT 240)
 # The sweep file's forms: the orchestrator's reader called in process, nothing started.
-set_tests_properties(sweep.SweepFileForms PROPERTIES LABELS unit)
+set_tests_properties(sweep.SweepFileForms PROPERTIES LABELS unit TIMEOUT 30)
