@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The test command: set-up, configure, build (Release, all cores), run every test.
+# The test command: set-up, configure, build (Release, all cores), run every test of every tier
+# (tests/README.md; `ctest -L unit` etc. in build/ runs one tier).
 # Non-zero on any failure.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
