@@ -6,11 +6,15 @@ target_link_libraries(demfdm_dem PUBLIC demfdm_common fmt::fmt)
 
 add_subdirectory(bench)
 
-# Standalone runner (scene reading, output) as a library so the coupled server mode and tests reuse it.
+# The scenario reader every entry point below uses (standalone runs, the coupled server, validate).
+add_subdirectory(config)
+
+# Standalone runner (the scenes' loops, output, run checkpoints) as a library so the coupled server mode and
+# tests reuse it.
 file(GLOB demfdm_dem_runner_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runner/src/*.cpp)
 add_library(demfdm_dem_runner ${demfdm_dem_runner_sources})
 target_include_directories(demfdm_dem_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner/include)
-target_link_libraries(demfdm_dem_runner PUBLIC demfdm_dem demfdm_common)
+target_link_libraries(demfdm_dem_runner PUBLIC demfdm_dem demfdm_dem_config demfdm_common)
 
 file(GLOB demfdm_dem_server_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dem_server ${demfdm_dem_server_sources})

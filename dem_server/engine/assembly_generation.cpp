@@ -279,4 +279,94 @@ std::vector<std::uint32_t> generate_by_layered_deposition(Model& model, const La
   return ids;
 }
 
+std::vector<std::uint32_t> generate_column_in_interface(Model& model, CouplingInterface& interface,
+                                                        LayeredDeposition spec, RandomStream& random) {
+  double x_min, x_max, y_min, y_max;
+  interface.bounding_box(x_min, x_max, y_min, y_max);
+  spec.x_min = x_min;
+  spec.x_max = x_max;
+  spec.y_bottom = y_min;
+  const std::vector<double> zero(interface.node_count(), 0.0);
+  interface.set_node_velocities(zero, zero);
+  return generate_by_layered_deposition(model, spec, random);
+}
+
+namespace {
+
+// Radius expansion in spec.layers horizontal slices of the bore [x0, x1] x [y0, y1], bottom up.
+void fill_bore_by_radius_expansion(Model& model, CouplingInterface& interface, const ColumnBuilding& spec, double x0,
+                                   double x1, double y0, double y1, RandomStream& random) {
+  const LayeredDeposition& dep = spec.layers;
+  // Growing radii overlap the softer walls transiently: the run's overlap limit applies once the column is built.
+  const double overlap_limit = model.settings().max_overlap_ratio;
+  model.settings().max_overlap_ratio = std::max(overlap_limit, 0.5);
+  const std::vector<double> zero(interface.node_count(), 0.0);
+  interface.set_node_velocities(zero, zero);
+  for (int layer = 0; layer < dep.layers; ++layer) {
+    const double lo = y0 + (y1 - y0) * layer / dep.layers;
+    const double hi = layer + 1 == dep.layers ? y1 : y0 + (y1 - y0) * (layer + 1) / dep.layers;
+    RadiusExpansion slice;
+    slice.polygon_x = {x0, x1, x1, x0};
+    slice.polygon_y = {lo, lo, hi, hi};
+    slice.gradation = dep.gradation;
+    slice.porosity = spec.target_porosity;
+    slice.material = dep.material;
+    slice.equilibrium_ratio = dep.settle_ratio;
+    slice.max_equilibrium_cycles = dep.max_settle_cycles;
+    slice.max_balls = dep.max_balls;
+    generate_by_radius_expansion(model, slice, random);
+  }
+  if (spec.release_shrink > 0.0) model.scale_radii(1.0 - spec.release_shrink);
+  model.settle(dep.settle_ratio, dep.max_settle_cycles);
+  model.settings().max_overlap_ratio = overlap_limit;
+}
+
+// Layered deposition of an over-full column with the loading plate lifted out of the way (the upper layers are
+// dropped from above the bore's top), trimmed at the plate's level; the plate is put back and the column
+// settles. Balls reaching above the plate by at most 2 % of the smallest radius stay and touch it (an overlap
+// ratio far below the instability limit); what the column settles after trimming is a seating gap that the
+// footing closes in the first steps of loading, as in a laboratory cell.
+void fill_bore_by_deposition(Model& model, CouplingInterface& interface, const InterfaceGeometry& geometry,
+                             const ColumnBuilding& spec, double x0, double x1, double y0, double y1,
+                             RandomStream& random) {
+  LayeredDeposition dep = spec.layers;
+  const double r_min = smallest_radius(dep.gradation);
+  std::vector<double> lifted_y = geometry.node_y;
+  for (std::size_t j = 0; j < geometry.segment_a.size(); ++j) {
+    if (geometry.segment_boundary[j] != InterfaceBoundary::kLoadingPlate) continue;
+    lifted_y[geometry.segment_a[j]] = y1 + 2.0 * (y1 - y0);
+    lifted_y[geometry.segment_b[j]] = y1 + 2.0 * (y1 - y0);
+  }
+  dep.height = (y1 - y0) * (1.0 + spec.overfill);
+  interface.reset_node_positions(geometry.node_x, lifted_y);
+  generate_column_in_interface(model, interface, dep, random);
+  // Also removed: any ball that escaped the bore while the plate was lifted (outside the walls it would load
+  // them from the clay's side).
+  const double level = y1 + 0.02 * r_min;
+  const BallState& b = model.balls();
+  std::vector<char> keep(b.size(), 1);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const bool inside = b.x[i] - b.radius[i] >= x0 - 1e-12 && b.x[i] + b.radius[i] <= x1 + 1e-12 &&
+                        b.y[i] - b.radius[i] >= y0 - 1e-12;
+    keep[i] = inside && b.y[i] + b.radius[i] <= level ? 1 : 0;
+  }
+  model.remove_balls(keep);
+  interface.reset_node_positions(geometry.node_x, geometry.node_y);
+  model.settle(dep.settle_ratio, dep.max_settle_cycles);
+}
+
+}  // namespace
+
+BuiltColumn build_column_in_interface(Model& model, CouplingInterface& interface, const InterfaceGeometry& geometry,
+                                      const ColumnBuilding& spec, RandomStream& random) {
+  double x0, x1, y0, y1;
+  interface.bounding_box(x0, x1, y0, y1);
+  if (spec.method == ColumnMethod::kRadiusExpansion) {
+    fill_bore_by_radius_expansion(model, interface, spec, x0, x1, y0, y1, random);
+  } else {
+    fill_bore_by_deposition(model, interface, geometry, spec, x0, x1, y0, y1, random);
+  }
+  return {model.balls().size(), model.last_cycle().max_overlap_ratio};
+}
+
 }  // namespace demfdm::dem

@@ -162,16 +162,4 @@ void CouplingInterface::bounding_box(double& x_min, double& x_max, double& y_min
   }
 }
 
-std::vector<std::uint32_t> generate_column_in_interface(Model& model, CouplingInterface& interface,
-                                                        LayeredDeposition spec, RandomStream& random) {
-  double x_min, x_max, y_min, y_max;
-  interface.bounding_box(x_min, x_max, y_min, y_max);
-  spec.x_min = x_min;
-  spec.x_max = x_max;
-  spec.y_bottom = y_min;
-  const std::vector<double> zero(interface.node_count(), 0.0);
-  interface.set_node_velocities(zero, zero);
-  return generate_by_layered_deposition(model, spec, random);
-}
-
 }  // namespace demfdm::dem

@@ -6,47 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include "demfdm/dem/assembly_generation.hpp"
 #include "demfdm/dem/coupling_interface.hpp"
 #include "test_assemblies.hpp"
 
 namespace demfdm::dem {
 namespace {
 
-// A bore of width 0.1 and depth 0.3 lined by the interface: left side, base and right side as a chain of
-// segments of length 0.05, and a loading plate across the top (its own two nodes).
-InterfaceGeometry bore(double width = 0.1, double depth = 0.3) {
-  InterfaceGeometry g;
-  const auto node = [&](double x, double y) {
-    g.node_id.push_back(static_cast<std::uint32_t>(100 + g.node_x.size()));
-    g.node_x.push_back(x);
-    g.node_y.push_back(y);
-    return static_cast<std::uint32_t>(g.node_x.size() - 1);
-  };
-  const auto segment = [&](std::uint32_t a, std::uint32_t b, InterfaceBoundary kind) {
-    g.segment_a.push_back(a);
-    g.segment_b.push_back(b);
-    g.segment_boundary.push_back(kind);
-  };
-  std::uint32_t previous = node(0.0, depth);
-  for (int k = 5; k >= 0; --k) {
-    const std::uint32_t n = node(0.0, 0.05 * k);
-    segment(previous, n, InterfaceBoundary::kColumnSide);
-    previous = n;
-  }
-  const std::uint32_t mid = node(0.5 * width, 0.0);
-  segment(previous, mid, InterfaceBoundary::kColumnBase);
-  const std::uint32_t corner = node(width, 0.0);
-  segment(mid, corner, InterfaceBoundary::kColumnBase);
-  previous = corner;
-  for (int k = 1; k <= 6; ++k) {
-    const std::uint32_t n = node(width, 0.05 * k);
-    segment(previous, n, InterfaceBoundary::kColumnSide);
-    previous = n;
-  }
-  const std::uint32_t p0 = node(-0.01, depth + 0.05), p1 = node(width + 0.01, depth + 0.05);
-  segment(p0, p1, InterfaceBoundary::kLoadingPlate);
-  return g;
-}
+InterfaceGeometry bore() { return testing::lined_bore(0.1, 0.3, 0.35); }
 
 ModelSettings column_settings() {
   ModelSettings s;

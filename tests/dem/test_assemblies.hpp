@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "demfdm/dem/assembly_generation.hpp"
+#include "demfdm/dem/coupling_interface.hpp"
 #include "demfdm/dem/model.hpp"
 #include "demfdm/dem/random_stream.hpp"
 
@@ -79,6 +80,44 @@ inline WallMaterial steel(double friction = 0.0) {
   w.ks = 5e6;
   w.friction = friction;
   return w;
+}
+
+// A bore of the given width and depth lined by an interface as the FDM side defines one: left side, base and
+// right side as a chain of segments (six per side, two across the base), and a loading plate across the top at
+// `plate_y` (its own two nodes, overhanging the bore by 0.01 on each side).
+inline InterfaceGeometry lined_bore(double width, double depth, double plate_y) {
+  InterfaceGeometry g;
+  const auto node = [&](double x, double y) {
+    g.node_id.push_back(static_cast<std::uint32_t>(100 + g.node_x.size()));
+    g.node_x.push_back(x);
+    g.node_y.push_back(y);
+    return static_cast<std::uint32_t>(g.node_x.size() - 1);
+  };
+  const auto segment = [&](std::uint32_t a, std::uint32_t b, InterfaceBoundary kind) {
+    g.segment_a.push_back(a);
+    g.segment_b.push_back(b);
+    g.segment_boundary.push_back(kind);
+  };
+  constexpr int kSideSegments = 6;
+  std::uint32_t previous = node(0.0, depth);
+  for (int k = kSideSegments - 1; k >= 0; --k) {
+    const std::uint32_t n = node(0.0, depth * k / kSideSegments);
+    segment(previous, n, InterfaceBoundary::kColumnSide);
+    previous = n;
+  }
+  const std::uint32_t mid = node(0.5 * width, 0.0);
+  segment(previous, mid, InterfaceBoundary::kColumnBase);
+  const std::uint32_t corner = node(width, 0.0);
+  segment(mid, corner, InterfaceBoundary::kColumnBase);
+  previous = corner;
+  for (int k = 1; k <= kSideSegments; ++k) {
+    const std::uint32_t n = node(width, depth * k / kSideSegments);
+    segment(previous, n, InterfaceBoundary::kColumnSide);
+    previous = n;
+  }
+  const std::uint32_t p0 = node(-0.01, plate_y), p1 = node(width + 0.01, plate_y);
+  segment(p0, p1, InterfaceBoundary::kLoadingPlate);
+  return g;
 }
 
 }  // namespace demfdm::dem::testing

@@ -14,69 +14,15 @@
 #include "demfdm/common/instability_error.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/version.hpp"
+#include "demfdm/dem/assembly_generation.hpp"
 #include "demfdm/dem/gradation.hpp"
 #include "demfdm/dem/inertial_number.hpp"
 #include "demfdm/dem/instability_error.hpp"
 
 namespace demfdm::dem_coupled {
 
-CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root) {
-  for (const char* other : {"title", "description", "cell", "clay", "loading", "coupling", "column", "quick"}) {
-    root.ignore(other);
-  }
-  CoupledDemScene s;
-  const auto dem = root.table("dem");
-  const auto column = dem.table("column");
-  s.common = dem_server::read_dem_common(dem);
-  auto& d = s.deposition;
-  d.layers = static_cast<int>(column.integer("layers", 5, IntegerRange::closed(1, 1000)));
-  d.porosity = column.real("porosity", 0.18, RealRange::open(0.05, 0.6));
-  d.tamp_stress = column.real("tamp_stress", 50e3, RealRange::non_negative());
-  d.tamp_cycles = static_cast<std::uint64_t>(column.integer("tamp_cycles", 3000, IntegerRange::at_least(0)));
-  d.settle_ratio = column.real("settle_ratio", 5e-3, RealRange::positive());
-  d.max_settle_cycles =
-      static_cast<std::uint64_t>(column.integer("max_settle_cycles", 20000, IntegerRange::at_least(1)));
-  d.max_balls = static_cast<std::uint64_t>(column.integer("max_balls", 200000, IntegerRange::closed(1, 2000000)));
-  d.gradation = s.common.gradation;
-  s.overfill = column.real("overfill", 0.1, RealRange::closed(0.0, 0.5));
-  s.radius_expansion = column.string("method", "radius_expansion", {"radius_expansion", "deposition"}) == "radius_expansion";
-  s.target_porosity = column.real("target_porosity", 0.16, RealRange::open(0.08, 0.5));
-  s.release_shrink = column.real("release_shrink", 0.002, RealRange::closed_open(0.0, 0.1));
-  s.history_interval = static_cast<std::uint64_t>(column.integer("history_interval", 100, IntegerRange::closed(1, 1000000)));
-  root.finish();
-  return s;
-}
-
-const char* default_coupled_dem_scene_text() {
-  return R"(# Built-in default scene of dem_server: a fine gravel deposited in two layers (quick, for conformance runs).
-[dem]
-seed = 1
-gravity = [0.0, -9.81]
-local_damping = 0.7
-[dem.ball]
-density = 2650.0
-kn = 1.0e6
-ks = 5.0e5
-friction = 0.5
-[dem.wall]
-kn = 1.0e6
-ks = 5.0e5
-friction = 0.3
-[dem.gradation]
-radius_min = 0.5e-3
-radius_max = 0.75e-3
-[dem.column]
-layers = 4
-porosity = 0.2
-tamp_stress = 20.0e3
-tamp_cycles = 500
-settle_ratio = 5.0e-2
-max_settle_cycles = 1500
-)";
-}
-
-CoupledDemSide::CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir,
-                               bool resume)
+CoupledDemSide::CoupledDemSide(const dem_config::CoupledDemScene& scene, const ScenarioTable& scenario,
+                               std::string out_dir, bool resume)
     : scene_(scene), scenario_(scenario), out_dir_(std::move(out_dir)), resume_(resume) {}
 
 CoupledDemSide::~CoupledDemSide() = default;
@@ -87,11 +33,9 @@ std::uint64_t CoupledDemSide::supported_capabilities() const {
          protocol::capability::kConcurrentExchange;
 }
 
-protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::InterfaceDefinition& d, std::uint64_t accepted) {
-  stiffness_ = (accepted & protocol::capability::kNodeStiffness) != 0;
-  if (resume_) {
-    resume_from_checkpoint(d);
-  } else {
+// The model from the scene's settings and materials, the interface as the FDM side defined it, and the column
+// built in its bore (assembly_generation.hpp).
+void CoupledDemSide::build_model_and_column(const protocol::InterfaceDefinition& d) {
   auto settings = scene_.common.settings;
   if (std::abs(settings.thickness - d.thickness) > 1e-12 * d.thickness) {
     // The interface's thickness is the contract: forces are over it.
@@ -108,43 +52,15 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
   for (auto k : d.segment_boundary) g.segment_boundary.push_back(static_cast<dem::InterfaceBoundary>(k));
   interface_ = std::make_unique<dem::CouplingInterface>(*model_, g);
   random_ = std::make_unique<dem::RandomStream>(scene_.common.seed);
-  double x0, x1, y0, y1;
-  interface_->bounding_box(x0, x1, y0, y1);
-  dem::LayeredDeposition spec = scene_.deposition;
-  const double r_min = dem::smallest_radius(spec.gradation);
-  // Deposit a slightly over-full column with the loading plate lifted out of the way (the upper layers are
-  // dropped from above the bore's top), trim it at the plate's level, put the plate back and let it settle.
-  // Balls reaching above the plate by at most 2 % of the smallest radius stay and touch it (an overlap ratio
-  // far below the instability limit); what the column settles after trimming is a seating gap that the
-  // footing closes in the first steps of loading, as in a laboratory cell.
-  std::vector<double> lifted_y = d.node_y;
-  for (std::size_t j = 0; j < d.segment_count(); ++j) {
-    if (d.segment_boundary[j] != protocol::BoundaryKind::kLoadingPlate) continue;
-    lifted_y[d.segment_a[j]] = y1 + 2.0 * (y1 - y0);
-    lifted_y[d.segment_b[j]] = y1 + 2.0 * (y1 - y0);
-  }
-  if (scene_.radius_expansion) {
-    build_by_radius_expansion(x0, x1, y0, y1);
+  dem::build_column_in_interface(*model_, *interface_, g, scene_.column, *random_);
+}
+
+protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::InterfaceDefinition& d, std::uint64_t accepted) {
+  stiffness_ = (accepted & protocol::capability::kNodeStiffness) != 0;
+  if (resume_) {
+    resume_from_checkpoint(d);
   } else {
-  spec.height = (y1 - y0) * (1.0 + scene_.overfill);
-  interface_->reset_node_positions(d.node_x, lifted_y);
-  dem::generate_column_in_interface(*model_, *interface_, spec, *random_);
-  {
-    // Also removed: any ball that escaped the bore while the plate was lifted (outside the walls it would
-    // load them from the clay's side).
-    const double level = y1 + 0.02 * r_min;
-    const auto& b = model_->balls();
-    std::vector<char> keep(b.size(), 1);
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      const bool inside = b.x[i] - b.radius[i] >= x0 - 1e-12 && b.x[i] + b.radius[i] <= x1 + 1e-12 &&
-                          b.y[i] - b.radius[i] >= y0 - 1e-12;
-      keep[i] = inside && b.y[i] + b.radius[i] <= level ? 1 : 0;
-    }
-    model_->remove_balls(keep);
-  }
-  interface_->reset_node_positions(d.node_x, d.node_y);
-  model_->settle(spec.settle_ratio, spec.max_settle_cycles);
-  }
+    build_model_and_column(d);
   }
   // The grains' mean diameter (the gradation's mid size): the stiffness floor's spacing and the quasi-static check's d.
   mean_diameter_ = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
@@ -269,7 +185,7 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
     out.node_stiffness.clear();
   }
   const std::uint64_t cycle = cycle_offset_ + in.cycle;  // counted from the start of the run
-  const bool sample = cycle % scene_.history_interval == 0 || cycle == 1;
+  const bool sample = cycle % scene_.common.history_interval == 0 || cycle == 1;
   const auto s = interface_->summary(sample);
   out.summary.plate_reaction_x = s.plate_reaction_x;
   out.summary.plate_reaction_y = s.plate_reaction_y;
@@ -328,32 +244,6 @@ void CoupledDemSide::track_inertial_number(std::uint64_t cycle, const protocol::
                  "quasi-static (lower loading.footing_velocity)\n",
                  static_cast<unsigned long long>(cycle), inertial_number_, dem::kQuasiStaticInertialNumber);
   }
-}
-
-void CoupledDemSide::build_by_radius_expansion(double x0, double x1, double y0, double y1) {
-  const auto& dep = scene_.deposition;
-  // Growing radii overlap the softer walls transiently: the run's overlap limit applies once the column is built.
-  const double overlap_limit = model_->settings().max_overlap_ratio;
-  model_->settings().max_overlap_ratio = std::max(overlap_limit, 0.5);
-  const std::vector<double> zero(interface_->node_count(), 0.0);
-  interface_->set_node_velocities(zero, zero);
-  for (int layer = 0; layer < dep.layers; ++layer) {
-    const double lo = y0 + (y1 - y0) * layer / dep.layers;
-    const double hi = layer + 1 == dep.layers ? y1 : y0 + (y1 - y0) * (layer + 1) / dep.layers;
-    dem::RadiusExpansion spec;
-    spec.polygon_x = {x0, x1, x1, x0};
-    spec.polygon_y = {lo, lo, hi, hi};
-    spec.gradation = dep.gradation;
-    spec.porosity = scene_.target_porosity;
-    spec.material = dep.material;
-    spec.equilibrium_ratio = dep.settle_ratio;
-    spec.max_equilibrium_cycles = dep.max_settle_cycles;
-    spec.max_balls = dep.max_balls;
-    dem::generate_by_radius_expansion(*model_, spec, *random_);
-  }
-  if (scene_.release_shrink > 0.0) model_->scale_radii(1.0 - scene_.release_shrink);
-  model_->settle(dep.settle_ratio, dep.max_settle_cycles);
-  model_->settings().max_overlap_ratio = overlap_limit;
 }
 
 protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::CheckpointRequest& r) {
@@ -426,13 +316,13 @@ int serve_coupled(const protocol::ServerOptions& options, const protocol::Transp
   // The FDM side drives the session and ends it, also on Ctrl-C: the DEM side waits for its SHUTDOWN.
   std::signal(SIGINT, SIG_IGN);
   std::optional<ScenarioTable> root;
-  std::optional<CoupledDemScene> scene;
+  std::optional<dem_config::CoupledDemScene> scene;
   protocol::DemHandshakePolicy policy;
   try {
     root.emplace(options.scene.empty()
-                     ? ScenarioTable::from_string(default_coupled_dem_scene_text(), "built-in default scene")
+                     ? ScenarioTable::from_string(dem_config::default_coupled_dem_scene_text(), "built-in default scene")
                      : ScenarioTable::from_file(options.scene));
-    scene.emplace(read_coupled_dem_scene(*root));
+    scene.emplace(dem_config::read_coupled_dem_scene(*root));
     policy.token = protocol::read_token(options.token_file);
     protocol::ensure_out_dir(options.out_dir);
   } catch (const ScenarioError& e) {
@@ -453,16 +343,6 @@ int serve_coupled(const protocol::ServerOptions& options, const protocol::Transp
   } catch (const std::exception&) {
   }
   return code;
-}
-
-int validate_coupled_scene(const std::string& path) {
-  try {
-    (void)read_coupled_dem_scene(ScenarioTable::from_file(path));
-  } catch (const ScenarioError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitUsageError;
-  }
-  return kExitSuccess;
 }
 
 }  // namespace demfdm::dem_coupled

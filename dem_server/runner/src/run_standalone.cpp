@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -12,17 +13,19 @@
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/dem/assembly_generation.hpp"
 #include "demfdm/dem/biaxial_test.hpp"
+#include "demfdm/dem_config/standalone_scene.hpp"
 #include "demfdm/dem_server/dem_output.hpp"
-#include "demfdm/dem_server/dem_scene.hpp"
 #include "demfdm/dem_server/run_checkpoint.hpp"
 
 namespace demfdm::dem_server {
 
 namespace {
 
-RunCheckpoint open_restart(const std::string& path, const ScenarioTable& scenario, const std::string& scene);
+using dem_config::BiaxialScene;
+using dem_config::ColumnInBoxScene;
+using dem_config::DemSceneCommon;
 
-const RealRange kPositive = RealRange::positive();
+RunCheckpoint open_restart(const std::string& path, const ScenarioTable& scenario, const std::string& scene);
 
 dem::Model make_model(const DemSceneCommon& common) {
   return dem::Model(common.settings, {common.ball}, {common.wall});
@@ -36,27 +39,9 @@ ProgressOptions progress_options(const std::string& label, bool quiet) {
 }
 
 // [biaxial]: servo-controlled biaxial test; reports peak friction and dilatancy angles.
-bool run_biaxial(const ScenarioTable& scenario, const DemSceneCommon& common, const StandaloneOptions& options) {
-  const ScenarioTable t = scenario.table("biaxial");
-  dem::BiaxialTest spec;
-  spec.width = t.real("width", kPositive);
-  spec.height = t.real("height", kPositive);
-  spec.porosity = t.real("porosity", 0.18, RealRange::open(0.05, 0.6));
-  spec.confining_stress = t.real("confining_stress", kPositive);
-  spec.axial_strain_rate = t.real("axial_strain_rate", kPositive);
-  spec.max_axial_strain = t.real("max_axial_strain", RealRange::open(0.0, 0.5));
-  spec.servo_relaxation = t.real("servo_relaxation", 0.5, RealRange::open_closed(0.0, 1.0));
-  spec.consolidation_tolerance = t.real("consolidation_tolerance", 0.01, RealRange::open(0.0, 1.0));
-  spec.max_consolidation_cycles =
-      static_cast<std::uint64_t>(t.integer("max_consolidation_cycles", 20000, IntegerRange::at_least(1)));
-  spec.record_every = common.history_interval;
-  spec.gradation = common.gradation;
-  if (spec.width < 4.0 * dem::largest_radius(spec.gradation) || spec.height < 4.0 * dem::largest_radius(spec.gradation)) {
-    throw t.error("width", fmt::format("= {} and height = {} must hold at least two of the largest grains (radius {})",
-                                       spec.width, spec.height, dem::largest_radius(spec.gradation)));
-  }
-  scenario.finish();
-
+bool run_biaxial(const ScenarioTable& scenario, const DemSceneCommon& common, const BiaxialScene& scene,
+                 const StandaloneOptions& options) {
+  const dem::BiaxialTest& spec = scene.test;
   DemOutput output(options.out_dir, scenario,
                    {"cycle", "time", "axial_strain", "lateral_strain", "volumetric_strain", "sigma_axial",
                     "sigma_lateral", "mobilised_friction_deg", "max_overlap_ratio"});
@@ -128,37 +113,11 @@ bool run_biaxial(const ScenarioTable& scenario, const DemSceneCommon& common, co
   return !stopped;
 }
 
-// [box], [column], [loading]: a gravel column built in a rigid box by layered deposition, loaded by a plate.
-bool run_column_in_box(const ScenarioTable& scenario, const DemSceneCommon& common,
+// [box], [dem.column], [loading]: a gravel column built in a rigid box by layered deposition, loaded by a plate.
+bool run_column_in_box(const ScenarioTable& scenario, const DemSceneCommon& common, const ColumnInBoxScene& scene,
                        const StandaloneOptions& options) {
-  const ScenarioTable box = scenario.table("box");
-  const double width = box.real("width", kPositive);
-  const double height = box.real("height", kPositive);
-  const ScenarioTable column = scenario.table("column");
-  dem::LayeredDeposition spec;
-  spec.x_min = 0.0;
-  spec.x_max = width;
-  spec.y_bottom = 0.0;
-  spec.height = column.real("height", kPositive);
-  spec.layers = static_cast<int>(column.integer("layers", IntegerRange::closed(1, 1000)));
-  spec.porosity = column.real("porosity", 0.18, RealRange::open(0.05, 0.6));
-  spec.tamp_stress = column.real("tamp_stress", RealRange::non_negative());
-  spec.tamp_cycles = static_cast<std::uint64_t>(column.integer("tamp_cycles", 3000, IntegerRange::at_least(0)));
-  spec.settle_ratio = column.real("settle_ratio", 5e-3, kPositive);
-  spec.max_settle_cycles =
-      static_cast<std::uint64_t>(column.integer("max_settle_cycles", 20000, IntegerRange::at_least(1)));
-  spec.gradation = common.gradation;
-  if (spec.height >= height) {
-    throw column.error("height", fmt::format("= {} must be below the box height {}", spec.height, height));
-  }
-  if (!(common.settings.gravity_y < 0.0)) {
-    throw scenario.table("dem").error("gravity", "must point down (gravity[1] < 0) for layered deposition");
-  }
-  const ScenarioTable loading = scenario.table("loading");
-  const double plate_velocity = loading.real("plate_velocity", kPositive);
-  const double max_settlement = loading.real("max_settlement", kPositive);
-  scenario.finish();
-
+  const dem::LayeredDeposition& spec = scene.column;
+  const double width = scene.box_width;
   DemOutput output(options.out_dir, scenario,
                    {"cycle", "time", "settlement", "plate_stress", "unbalanced_force_ratio", "kinetic_energy",
                     "max_overlap_ratio"});
@@ -178,14 +137,15 @@ bool run_column_in_box(const ScenarioTable& scenario, const DemSceneCommon& comm
     peak_stress = st[2];
     start = restart->loading_start_cycle;
   } else {
-    model.add_wall("box", {0.0, 0.0, width, width}, {height, 0.0, 0.0, height}, {{0u, 1u}, {1u, 2u}, {2u, 3u}});
+    model.add_wall("box", {0.0, 0.0, width, width}, {scene.box_height, 0.0, 0.0, scene.box_height},
+                   {{0u, 1u}, {1u, 2u}, {2u, 3u}});
     if (!options.quiet) std::fprintf(stderr, "dem: depositing %d layers\n", spec.layers);
     dem::generate_by_layered_deposition(model, spec, random);
     for (std::size_t i = 0; i < model.balls().size(); ++i) top = std::max(top, model.balls().y[i] + model.balls().radius[i]);
     plate = model.add_wall("plate", {0.0, width}, {top, top}, {{0u, 1u}});
     dem::WallGroup& g = model.walls().groups[plate];
     g.motion = dem::WallMotion::kPrescribed;
-    g.velocity_y = -plate_velocity;
+    g.velocity_y = -scene.footing_velocity;
     g.servo_direction_y = -1.0;  // measured stress: the balls push the plate up
     g.centre_x = 0.5 * width;
     g.centre_y = top;
@@ -199,11 +159,11 @@ bool run_column_in_box(const ScenarioTable& scenario, const DemSceneCommon& comm
   };
 
   const double dt = model.critical_timestep() * common.settings.safety_factor;
-  ProgressBar progress(static_cast<std::uint64_t>(max_settlement / plate_velocity / dt),
+  ProgressBar progress(static_cast<std::uint64_t>(scene.target_settlement / scene.footing_velocity / dt),
                        progress_options("column", options.quiet));
   settlement = top - model.walls().nodes.y[model.walls().groups[plate].nodes[0]];
   bool stopped = false;
-  while (settlement < max_settlement) {
+  while (settlement < scene.target_settlement) {
     model.cycle();
     const dem::WallSystem& w = model.walls();
     settlement = top - w.nodes.y[w.groups[plate].nodes[0]];
@@ -255,12 +215,12 @@ RunCheckpoint open_restart(const std::string& path, const ScenarioTable& scenari
 
 bool run_standalone(const StandaloneOptions& options) {
   const ScenarioTable scenario = ScenarioTable::from_file(options.scene_path);
-  const ScenarioTable dem_table = scenario.table("dem");
-  const std::string scene = dem_table.string("scene", {"biaxial", "column_in_box"});
-  const DemSceneCommon common = read_dem_common(dem_table);
+  const dem_config::StandaloneScene scene = dem_config::read_standalone_scene(scenario);
   install_stop_signal_handlers();
-  if (scene == "biaxial") return run_biaxial(scenario, common, options);
-  return run_column_in_box(scenario, common, options);
+  if (const auto* biaxial = std::get_if<BiaxialScene>(&scene.scene)) {
+    return run_biaxial(scenario, scene.common, *biaxial, options);
+  }
+  return run_column_in_box(scenario, scene.common, std::get<ColumnInBoxScene>(scene.scene), options);
 }
 
 }  // namespace demfdm::dem_server

@@ -5,48 +5,26 @@
 #include <vector>
 
 #include "demfdm/common/scenario_table.hpp"
-#include "demfdm/dem/assembly_generation.hpp"
 #include "demfdm/dem/coupling_interface.hpp"
 #include "demfdm/dem/model.hpp"
 #include "demfdm/dem/random_stream.hpp"
+#include "demfdm/dem_config/coupled_scene.hpp"
 #include "demfdm/dem_server/dem_output.hpp"
-#include "demfdm/dem_server/dem_scene.hpp"
 #include "demfdm/protocol/dem_session.hpp"
 #include "demfdm/protocol/server_command_line.hpp"
 
 namespace demfdm::dem_coupled {
 
-// The DEM side's part of a coupled scenario: [dem] (model settings, ball and wall materials, gradation,
-// seed; dem_scene.hpp) and [dem.column] (how the column is built in its bore: layered deposition).
-// Other sections ([cell], [clay], [loading], [coupling], [column], [quick]) belong to others and are skipped.
-struct CoupledDemScene {
-  dem_server::DemSceneCommon common;
-  dem::LayeredDeposition deposition;  // bore geometry is taken from the interface
-  std::uint64_t history_interval = 100;
-  double overfill = 0.1;  // column deposited this fraction taller than its bore, then trimmed to the plate
-  // How the column is built in its bore: "radius_expansion" fills it layer by layer (each layer's balls placed
-  // small in its slice of the bore and grown to the target porosity, then cycled under gravity), dense and
-  // flush with the plate even in a bore a few grains wide; "deposition" drops and tamps each layer
-  // (assembly_generation.hpp), closer to construction but loose and arching in a narrow bore.
-  bool radius_expansion = true;
-  double target_porosity = 0.16;
-  // After growing, radii shrink by this fraction to release the stress the growth locked in against the
-  // walls (a column at rest is loaded by its own weight only); the column then settles under gravity.
-  double release_shrink = 0.002;
-};
-CoupledDemScene read_coupled_dem_scene(const ScenarioTable& root);
-
-// Built-in default scene (dem_server without --scene): a fine gravel, quick to deposit, for conformance runs.
-const char* default_coupled_dem_scene_text();
-
 // The DEM side of a coupled run (the seed paper's PFC2D side): the interface becomes walls whose nodes move
 // with the FDM node velocities; the column is deposited in the bore they enclose; every cycle returns the
-// force of the balls on each wall segment and its moment about the segment midpoint.
+// force of the balls on each wall segment and its moment about the segment midpoint. The scene is read by
+// dem_config::read_coupled_dem_scene.
 class CoupledDemSide final : public protocol::DemSessionHandler {
  public:
   // With `resume`, define_interface() restores the model from the checkpoint named by out_dir/checkpoint.toml
   // (written by the FDM side once both checkpoints of a pair exist) instead of building the column.
-  CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir, bool resume = false);
+  CoupledDemSide(const dem_config::CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir,
+                 bool resume = false);
   ~CoupledDemSide() override;
   std::uint64_t supported_capabilities() const override;
   protocol::InterfaceAck define_interface(const protocol::InterfaceDefinition& definition,
@@ -62,8 +40,8 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
  private:
   void make_output();
   void resume_from_checkpoint(const protocol::InterfaceDefinition& d);
-  void build_by_radius_expansion(double x0, double x1, double y0, double y1);
-  CoupledDemScene scene_;
+  void build_model_and_column(const protocol::InterfaceDefinition& d);
+  dem_config::CoupledDemScene scene_;
   const ScenarioTable& scenario_;
   std::string out_dir_;
   std::unique_ptr<dem::Model> model_;
@@ -94,8 +72,5 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
 // With `open_transport` the session runs over the transport it returns (demfdm_sweep: one pair's MPI
 // communicator) instead of the options' --listen/--connect address.
 int serve_coupled(const protocol::ServerOptions& options, const protocol::TransportOpener& open_transport = {});
-
-// `dem_server validate SCENE`: 0 when the DEM side's part of a coupled scene is valid, 2 otherwise.
-int validate_coupled_scene(const std::string& path);
 
 }  // namespace demfdm::dem_coupled

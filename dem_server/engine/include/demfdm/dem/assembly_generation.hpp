@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "demfdm/dem/coupling_interface.hpp"
 #include "demfdm/dem/gradation.hpp"
 #include "demfdm/dem/model.hpp"
 #include "demfdm/dem/random_stream.hpp"
@@ -52,5 +53,48 @@ struct LayeredDeposition {
 
 std::vector<std::uint32_t> generate_by_layered_deposition(Model& model, const LayeredDeposition& spec,
                                                           RandomStream& random);
+
+// Builds a column by layered deposition in the rectangular bore given by the interface's bounding box
+// (x range of the nodes, floor at their lowest y); `spec.x_min`, `x_max` and `y_bottom` are overwritten,
+// `spec.height` is the column height. The interface nodes are held still meanwhile.
+std::vector<std::uint32_t> generate_column_in_interface(Model& model, CouplingInterface& interface,
+                                                        LayeredDeposition spec, RandomStream& random);
+
+// How the coupled run's column is built in the bore its interface encloses ([dem.column] of a coupled scene).
+enum class ColumnMethod : std::uint8_t {
+  // Layer by layer, each layer's balls placed small in its slice of the bore and grown to target_porosity, then
+  // cycled: dense and flush with the plate even in a bore a few grains wide.
+  kRadiusExpansion,
+  // Each layer dropped and tamped (generate_by_layered_deposition): closer to construction but loose and
+  // arching in a narrow bore.
+  kDeposition,
+};
+
+struct ColumnBuilding {
+  ColumnMethod method = ColumnMethod::kRadiusExpansion;
+  // layers, gradation, porosity, material, tamping, settling and max_balls; the bore (x range, floor, height)
+  // is taken from the interface.
+  LayeredDeposition layers;
+  double overfill = 0.1;           // deposition: column deposited this fraction taller than its bore, then trimmed
+  double target_porosity = 0.16;   // radius expansion: porosity each layer is grown to
+  // Radius expansion: after growing, radii shrink by this fraction to release the stress the growth locked in
+  // against the walls (a column at rest is loaded by its own weight only); the column then settles.
+  double release_shrink = 0.002;
+};
+
+// What was built: the model's ball count and largest overlap ratio after the last settling cycle.
+struct BuiltColumn {
+  std::size_t ball_count = 0;
+  double max_overlap_ratio = 0.0;
+};
+
+// Builds the column in the bore of `interface` (added to `model` from `geometry`, nodes still at the
+// geometry's positions) and leaves the interface nodes there, at rest. Radius expansion fills the bore's
+// bounding box in spec.layers horizontal slices; the run's overlap limit (settings().max_overlap_ratio) is
+// raised to 0.5 while radii grow against the walls and restored once the column has settled. Deposition
+// lifts the loading plate out of the way, deposits an over-full column, trims it at the plate's level (keeping
+// balls reaching above it by at most 2 % of the smallest radius) and lets it settle under the plate.
+BuiltColumn build_column_in_interface(Model& model, CouplingInterface& interface, const InterfaceGeometry& geometry,
+                                      const ColumnBuilding& spec, RandomStream& random);
 
 }  // namespace demfdm::dem

@@ -1,9 +1,9 @@
 #pragma once
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
-#include "demfdm/dem/assembly_generation.hpp"
 #include "demfdm/dem/model.hpp"
 
 namespace demfdm::dem {
@@ -81,11 +81,5 @@ class CouplingInterface {
   std::size_t node_count_ = 0;
   std::vector<InterfaceBoundary> boundary_;
 };
-
-// Builds a column by layered deposition in the rectangular bore given by the interface's bounding box
-// (x range of the nodes, floor at their lowest y); `spec.x_min`, `x_max` and `y_bottom` are overwritten,
-// `spec.height` is the column height. The interface nodes are held still meanwhile.
-std::vector<std::uint32_t> generate_column_in_interface(Model& model, CouplingInterface& interface,
-                                                        LayeredDeposition spec, RandomStream& random);
 
 }  // namespace demfdm::dem

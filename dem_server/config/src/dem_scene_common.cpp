@@ -1,15 +1,30 @@
-#include "demfdm/dem_server/dem_scene.hpp"
+#include "demfdm/dem_config/dem_scene_common.hpp"
 
 #include <fmt/format.h>
 
-namespace demfdm::dem_server {
+#include "demfdm/dem_config/refused_key.hpp"
+
+namespace demfdm::dem_config {
 
 namespace {
 const RealRange kPositive = RealRange::positive();
 const RealRange kNonNegative = RealRange::non_negative();
+
+// The contact keys [dem.ball] and [dem.wall] share (contact_parameters.hpp), into a BallMaterial or WallMaterial.
+template <typename Material>
+void read_contact_keys(const ScenarioTable& t, double default_friction, Material& m) {
+  m.kn = t.real("kn", kPositive);
+  m.ks = t.real("ks", kNonNegative);
+  m.friction = t.real("friction", default_friction, kNonNegative);
+  m.damping_ratio_normal = t.real("damping_ratio_normal", 0.0, RealRange::closed_open(0.0, 1.0));
+  m.damping_ratio_shear = t.real("damping_ratio_shear", 0.0, RealRange::closed_open(0.0, 1.0));
+  m.damping_rate_normal = t.real("damping_rate_normal", 0.0, kNonNegative);
+  m.rolling_friction = t.real("rolling_friction", 0.0, kNonNegative);
+}
+
 }  // namespace
 
-DemSceneCommon read_dem_common(const ScenarioTable& dem) {
+DemSceneCommon read_dem_common(const ScenarioTable& dem, SceneKind kind) {
   DemSceneCommon out;
   dem::ModelSettings& s = out.settings;
   out.seed = static_cast<std::uint64_t>(dem.integer("seed", 1, IntegerRange::non_negative()));
@@ -17,7 +32,12 @@ DemSceneCommon read_dem_common(const ScenarioTable& dem) {
       dem.real_array("gravity", {0.0, -9.81}, ArraySize::exactly(2), RealRange::closed(-1000.0, 1000.0));
   s.gravity_x = gravity[0];
   s.gravity_y = gravity[1];
-  s.thickness = dem.real("thickness", 1.0, kPositive);
+  if (kind == SceneKind::kStandalone) {
+    s.thickness = dem.real("thickness", 1.0, kPositive);
+  } else {
+    refuse_key(dem, "thickness", "applies to standalone scenes only: a coupled cell's thickness is 'cell.thickness' "
+                                 "(the interface carries it)");
+  }
   s.local_damping = dem.real("local_damping", 0.7, RealRange::closed_open(0.0, 1.0));
   s.timestep = dem.real("timestep", 0.0, kNonNegative);
   s.force_timestep = dem.boolean("force_timestep", false);
@@ -40,22 +60,8 @@ DemSceneCommon read_dem_common(const ScenarioTable& dem) {
 
   const ScenarioTable ball = dem.table("ball");
   out.ball.density = ball.real("density", kPositive);
-  out.ball.kn = ball.real("kn", kPositive);
-  out.ball.ks = ball.real("ks", kNonNegative);
-  out.ball.friction = ball.real("friction", 0.5, kNonNegative);
-  out.ball.damping_ratio_normal = ball.real("damping_ratio_normal", 0.0, RealRange::closed_open(0.0, 1.0));
-  out.ball.damping_ratio_shear = ball.real("damping_ratio_shear", 0.0, RealRange::closed_open(0.0, 1.0));
-  out.ball.damping_rate_normal = ball.real("damping_rate_normal", 0.0, kNonNegative);
-  out.ball.rolling_friction = ball.real("rolling_friction", 0.0, kNonNegative);
-
-  const ScenarioTable wall = dem.table("wall");
-  out.wall.kn = wall.real("kn", kPositive);
-  out.wall.ks = wall.real("ks", kNonNegative);
-  out.wall.friction = wall.real("friction", 0.0, kNonNegative);
-  out.wall.damping_ratio_normal = wall.real("damping_ratio_normal", 0.0, RealRange::closed_open(0.0, 1.0));
-  out.wall.damping_ratio_shear = wall.real("damping_ratio_shear", 0.0, RealRange::closed_open(0.0, 1.0));
-  out.wall.damping_rate_normal = wall.real("damping_rate_normal", 0.0, kNonNegative);
-  out.wall.rolling_friction = wall.real("rolling_friction", 0.0, kNonNegative);
+  read_contact_keys(ball, 0.5, out.ball);
+  read_contact_keys(dem.table("wall"), 0.0, out.wall);
   const bool viscous_set = out.ball.damping_ratio_normal > 0.0 || out.ball.damping_ratio_shear > 0.0 ||
                            out.ball.damping_rate_normal > 0.0 || out.wall.damping_ratio_normal > 0.0 ||
                            out.wall.damping_ratio_shear > 0.0 || out.wall.damping_rate_normal > 0.0;
@@ -85,14 +91,21 @@ DemSceneCommon read_dem_common(const ScenarioTable& dem) {
   }
 
   if (const auto output = dem.optional_table("output")) {
-    out.snapshot_interval =
-        static_cast<std::uint64_t>(output->integer("snapshot_interval", 5000, IntegerRange::at_least(1)));
     out.history_interval =
         static_cast<std::uint64_t>(output->integer("history_interval", 100, IntegerRange::at_least(1)));
-    out.checkpoint_interval =
-        static_cast<std::uint64_t>(output->integer("checkpoint_interval", 0, IntegerRange::non_negative()));
+    if (kind == SceneKind::kStandalone) {
+      out.snapshot_interval =
+          static_cast<std::uint64_t>(output->integer("snapshot_interval", 5000, IntegerRange::at_least(1)));
+      out.checkpoint_interval =
+          static_cast<std::uint64_t>(output->integer("checkpoint_interval", 0, IntegerRange::non_negative()));
+    } else {
+      refuse_key(*output, "snapshot_interval", "applies to standalone scenes only: a coupled run saves snapshots at "
+                                               "'coupling.snapshot_settlements'");
+      refuse_key(*output, "checkpoint_interval", "applies to standalone scenes only: a coupled run's checkpoints "
+                                                 "are 'coupling.checkpoint_interval'");
+    }
   }
   return out;
 }
 
-}  // namespace demfdm::dem_server
+}  // namespace demfdm::dem_config

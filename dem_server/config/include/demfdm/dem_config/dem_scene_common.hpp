@@ -2,16 +2,18 @@
 #include <cstdint>
 
 #include "demfdm/common/scenario_table.hpp"
+#include "demfdm/dem_config/scene_kind.hpp"
 #include "demfdm/dem/contact_parameters.hpp"
 #include "demfdm/dem/gradation.hpp"
 #include "demfdm/dem/model_settings.hpp"
 
-namespace demfdm::dem_server {
+namespace demfdm::dem_config {
 
-// The parts of a [dem] scenario table every DEM scene shares: model settings, one ball and one wall material,
-// the gradation, the seed and output intervals. Also what the coupled server mode reads for its column.
+// The parts of a [dem] scenario table every DEM scene shares, standalone and coupled: model settings, one ball
+// and one wall material, the gradation, the seed and output intervals.
 //
-//   [dem]                 seed, gravity = [gx, gy], thickness, local_damping, timestep (0: automatic),
+//   [dem]                 seed, gravity = [gx, gy], thickness (standalone only: a coupled run's is
+//                         cell.thickness, which the interface carries), local_damping, timestep (0: automatic),
 //                         safety_factor, force_timestep, max_overlap_ratio, rotation, rolling_resistance,
 //                         viscous_damping, energy_tracking, skin (0: automatic)
 //   [dem.ball]            density, kn, ks, friction, damping_ratio_normal, damping_ratio_shear,
@@ -20,7 +22,8 @@ namespace demfdm::dem_server {
 //                         rolling_friction
 //   [dem.gradation]       radius_min, radius_max (uniform), or sieve_size = [d...] (m) with
 //                         sieve_passing = [% by mass...] from 0 to 100
-//   [dem.output]          snapshot_interval, history_interval, checkpoint_interval (cycles)
+//   [dem.output]          history_interval; standalone only: snapshot_interval, checkpoint_interval (cycles; a
+//                         coupled run's snapshots and checkpoints are the [coupling] table's)
 struct DemSceneCommon {
   dem::ModelSettings settings;
   dem::BallMaterial ball;
@@ -32,8 +35,8 @@ struct DemSceneCommon {
   std::uint64_t checkpoint_interval = 0;  // cycles of the loading phase between restart files (0: only at the end)
 };
 
-// Reads the table (normally scenario.table("dem")); throws ScenarioError naming file, key, value and what is
-// allowed.
-DemSceneCommon read_dem_common(const ScenarioTable& dem);
+// Reads the table (scenario.table("dem")) for a scene of the given kind; throws ScenarioError naming file, key,
+// value and what is allowed, also for a key of the other kind's.
+DemSceneCommon read_dem_common(const ScenarioTable& dem, SceneKind kind);
 
-}  // namespace demfdm::dem_server
+}  // namespace demfdm::dem_config
