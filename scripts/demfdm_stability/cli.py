@@ -40,7 +40,7 @@ def knob_values(case, scenario):
     safety = get(scenario, sweep_plan.SAFETY, sweep_plan.DEFAULTS[sweep_plan.SAFETY])
     wall_kn = get(scenario, sweep_plan.WALL_KN)
     young = get(scenario, sweep_plan.YOUNG)
-    thickness = get(scenario, "dem.thickness", 1.0)
+    thickness = get(scenario, "cell.thickness", 1.0)  # a coupled cell's thickness (dem.thickness is standalone only)
     ratio = wall_kn / (young * thickness) if wall_kn and young else ""
     return {
         "engine": "coupled",

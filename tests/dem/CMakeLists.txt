@@ -1,7 +1,10 @@
 # DEM engine verification: single contacts against closed forms, invariants, determinism, checkpoint.
 file(GLOB demfdm_dem_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(dem_tests ${demfdm_dem_test_sources})
-target_link_libraries(dem_tests PRIVATE demfdm_dem demfdm_dem_runner GTest::gtest_main)
+target_link_libraries(dem_tests PRIVATE demfdm_dem demfdm_dem_config demfdm_dem_runner GTest::gtest_main)
+# scenario_reader_test.cpp runs `dem_server validate --print-owned-tables`.
+add_dependencies(dem_tests dem_server)
+target_compile_definitions(dem_tests PRIVATE DEMFDM_DEM_SERVER="$<TARGET_FILE:dem_server>")
 include(GoogleTest)
 gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60)
 # The shipped scenes are run by scene_files_test.cpp.
