@@ -2,10 +2,10 @@
 #include <cstdint>
 
 #include "demfdm/common/scenario_table.hpp"
-#include "demfdm/dem_config/scene_kind.hpp"
 #include "demfdm/dem/contact_parameters.hpp"
 #include "demfdm/dem/gradation.hpp"
 #include "demfdm/dem/model_settings.hpp"
+#include "demfdm/dem_config/scene_kind.hpp"
 
 namespace demfdm::dem_config {
 
