@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include <Eigen/Core>
+#include <Eigen/LU>
+
 #include "demfdm/fdm/plastic_state.hpp"
 
 namespace demfdm::fdm {
@@ -92,14 +95,16 @@ bool newton_return(double p_trial, double q_trial, double pc_n, double a, double
       y_out = 6.0 * shear * dgamma;
       return true;
     }
-    const double j11 = -m2 * (2.0 * p - pc);                       // d r1 / d dgamma
-    const double j12 = 1.0 + dgamma * m2 * (2.0 * a * p + c * pc); // d r1 / d x
-    const double j21 = -12.0 * shear * q * q / denom * inv_scale;  // d r2 / d dgamma
-    const double j22 = m2 * (-a * p * (2.0 * p - pc) - c * p * pc) * inv_scale;  // d r2 / d x
-    const double det = j11 * j22 - j12 * j21;
+    Eigen::Matrix2d jacobian;  // d (r1, r2) / d (dgamma, x)
+    jacobian(0, 0) = -m2 * (2.0 * p - pc);                                     // d r1 / d dgamma
+    jacobian(0, 1) = 1.0 + dgamma * m2 * (2.0 * a * p + c * pc);               // d r1 / d x
+    jacobian(1, 0) = -12.0 * shear * q * q / denom * inv_scale;                // d r2 / d dgamma
+    jacobian(1, 1) = m2 * (-a * p * (2.0 * p - pc) - c * p * pc) * inv_scale;  // d r2 / d x
+    const double det = jacobian.determinant();
     if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
-    dgamma -= (r1 * j22 - j12 * r2) / det;
-    x -= (j11 * r2 - r1 * j21) / det;
+    const Eigen::Vector2d correction = jacobian.inverse() * Eigen::Vector2d(r1, r2);
+    dgamma -= correction(0);
+    x -= correction(1);
     if (!std::isfinite(dgamma) || !std::isfinite(x)) return false;
   }
   return false;
