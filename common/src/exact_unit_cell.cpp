@@ -44,6 +44,8 @@ ExactUnitCellSolution exact_plane_strain_unit_cell(double area_ratio, double col
 
   ExactUnitCellSolution s;
   // VERIFICATION.md, "Stone column unit cell": equal lateral stress and zero net lateral displacement.
+  // Kept as the eliminated closed form rather than an Eigen solve of the 3x3 system: exact_unit_cell_test
+  // checks it against exactly that independent Eigen LU solve, which would otherwise compare a solve with itself.
   s.column_lateral_strain = (ls - lc) * eps * (1.0 - a) / weighted;
   s.soil_lateral_strain = -a * s.column_lateral_strain / (1.0 - a);
   s.lateral_stress = mc * s.column_lateral_strain + lc * eps;
