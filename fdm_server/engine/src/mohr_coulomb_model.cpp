@@ -8,7 +8,9 @@ std::uint8_t mohr_coulomb_return(double& sxx, double& syy, double& szz, double& 
   const double center = 0.5 * (sxx + syy);
   const double half_diff = 0.5 * (sxx - syy);
   const double radius = std::sqrt(half_diff * half_diff + sxy * sxy);
-  // Principal direction in the plane is kept: the correction is coaxial (isotropic elasticity).
+  // Principal direction in the plane is kept: the correction is coaxial (isotropic elasticity). Mohr's circle
+  // rather than an Eigen eigen-decomposition, which costs about twice the instructions per return and rounds
+  // differently (README, "Where Eigen is used and where not").
   double cos2 = 1.0;
   double sin2 = 0.0;
   if (radius > 0.0) {

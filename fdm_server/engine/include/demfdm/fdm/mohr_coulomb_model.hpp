@@ -15,7 +15,9 @@ namespace demfdm::fdm {
 std::uint8_t mohr_coulomb_return(double& sxx, double& syy, double& szz, double& sxy, const MohrCoulombConstants& k);
 
 // Yield test of a stress: f_s = sigma1 - sigma3 N_phi + 2 c sqrt(N_phi) < 0 is shear failure,
-// f_t = sigma_t - sigma3 < 0 tension failure.
+// f_t = sigma_t - sigma3 < 0 tension failure. The in-plane principal stresses are centre -+ radius of Mohr's
+// circle, not Eigen's 2x2 computeDirect: that one rescales the matrix (divisions) and made this hot test cost
+// about 6 % more instructions per cycle (README, "Where Eigen is used and where not").
 inline bool mohr_coulomb_admissible(double sxx, double syy, double szz, double sxy, const MohrCoulombConstants& k) {
   const double center = 0.5 * (sxx + syy);
   const double half_diff = 0.5 * (sxx - syy);
