@@ -7,11 +7,18 @@ target_link_libraries(demfdm_fdm PUBLIC demfdm_common)
 add_executable(bench_fdm ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_fdm.cpp)
 target_link_libraries(bench_fdm PRIVATE demfdm_fdm benchmark::benchmark)
 
-# Standalone runner (scene reading, output) as a library so the coupled server mode and tests reuse it.
+# The FDM side's one scenario reader (standalone scenes, unit-cell scenes, materials, owned tables), used by
+# the standalone runner, the coupled side and `fdm_server validate`.
+file(GLOB demfdm_fdm_config_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/src/*.cpp)
+add_library(demfdm_fdm_config ${demfdm_fdm_config_sources})
+target_include_directories(demfdm_fdm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
+target_link_libraries(demfdm_fdm_config PUBLIC demfdm_fdm demfdm_common)
+
+# Standalone runner (the stage plan, output) as a library so the coupled server mode and tests reuse it.
 file(GLOB demfdm_fdm_runner_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runner/src/*.cpp)
 add_library(demfdm_fdm_runner ${demfdm_fdm_runner_sources})
 target_include_directories(demfdm_fdm_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner/include)
-target_link_libraries(demfdm_fdm_runner PUBLIC demfdm_fdm demfdm_common)
+target_link_libraries(demfdm_fdm_runner PUBLIC demfdm_fdm_config demfdm_fdm demfdm_common)
 
 file(GLOB demfdm_fdm_server_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(fdm_server ${demfdm_fdm_server_sources})

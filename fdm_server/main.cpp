@@ -5,7 +5,9 @@
 //       a standalone FDM scene; for a unit-cell scene (one with [cell]) its clay alone, without the column:
 //       the untreated reference of the coupled run
 //   fdm_server validate SCENE.toml
-//       checks a unit-cell scene as the coupled mode reads it (exit 0, or 2 with the error)
+//       checks a scene as fdm_server reads it (exit 0, or 2 with the error)
+//   fdm_server validate --print-owned-tables
+//       the top-level tables of a unit-cell scene whose keys the FDM side owns, one per line
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -33,11 +35,19 @@ int main(int argc, char** argv) {
   run->add_option("--time-step", time_step, "unit-cell scene: time step per cycle, s (default 1e-5)")
       ->check(CLI::PositiveNumber);
   std::string validate_path;
-  CLI::App* validate = app.add_subcommand("validate", "check a unit-cell scene (exit 0 valid, 2 invalid)");
-  validate->add_option("scene", validate_path, "scene file (TOML)")->required();
+  bool print_owned_tables = false;
+  CLI::App* validate = app.add_subcommand("validate", "check a scene (exit 0 valid, 2 invalid)");
+  CLI::Option* validate_scene = validate->add_option("scene", validate_path, "scene file (TOML)");
+  CLI::Option* owned = validate->add_flag("--print-owned-tables", print_owned_tables,
+                                          "print the unit-cell scene's tables the FDM side owns, one per line");
+  owned->excludes(validate_scene);
+  validate->require_option(1);
 
   if (auto code = demfdm::protocol::parse_command_line(app, argc, argv)) return *code;
-  if (validate->parsed()) return demfdm::fdm_coupled::validate_unit_cell_scene(validate_path);
+  if (validate->parsed()) {
+    return print_owned_tables ? demfdm::fdm_coupled::print_owned_tables()
+                              : demfdm::fdm_coupled::validate_scene(validate_path);
+  }
   if (!run->parsed()) return demfdm::fdm_coupled::serve_coupled(server);
 
   if (demfdm::fdm_coupled::is_unit_cell_scene(options.scene_path)) {

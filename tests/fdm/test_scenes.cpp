@@ -9,7 +9,7 @@
 #include "demfdm/fdm/checkpoint.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/scenario_table.hpp"
-#include "demfdm/fdm_server/fdm_scene.hpp"
+#include "demfdm/fdm_config/fdm_scene.hpp"
 #include "demfdm/fdm_server/run_standalone.hpp"
 
 namespace demfdm::fdm_server {
@@ -89,7 +89,7 @@ TEST(scenes, stopped_and_restarted_run_matches_uninterrupted_run_bitwise) {
 TEST(scenes, every_fdm_scene_parses) {
   for (const char* name : {"fdm_patch", "fdm_lame", "fdm_prandtl", "fdm_salencon", "fdm_elastic_unit_cell",
                            "fdm_mcc_undrained", "untreated_clay_unit_cell"}) {
-    EXPECT_NO_THROW(read_fdm_scene(ScenarioTable::from_file(kScenes + "/" + name + ".toml"))) << name;
+    EXPECT_NO_THROW(fdm_config::read_fdm_scene(ScenarioTable::from_file(kScenes + "/" + name + ".toml"))) << name;
   }
 }
 
@@ -98,7 +98,7 @@ TEST(scenes, errors_name_file_key_value_and_allowed) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto expect_error = [](const std::string& scene, const std::string& needle) {
     try {
-      read_fdm_scene(ScenarioTable::from_string(scene, "bad.toml"));
+      fdm_config::read_fdm_scene(ScenarioTable::from_string(scene, "bad.toml"));
       ADD_FAILURE() << "no error for " << needle;
     } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();

@@ -27,7 +27,7 @@ namespace demfdm::fdm_coupled {
 
 using protocol::BoundaryKind;
 
-CoupledFdmSide::CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* scenario, Options options)
+CoupledFdmSide::CoupledFdmSide(const fdm_config::UnitCellScene& scene, const ScenarioTable* scenario, Options options)
     : scene_(scene), options_(std::move(options)), cell_(build_clay_unit_cell(scene)) {
   if (options_.resume) {
     // Keep the interrupted run's files: their history up to the checkpoint is copied into the new ones.
@@ -55,13 +55,13 @@ std::uint64_t CoupledFdmSide::offered_capabilities() const {
   std::uint64_t c = protocol::capability::kSnapshot;
   if (scene_.coupling.checkpoint_interval > 0) c |= protocol::capability::kCheckpoint;
   if (scene_.coupling.use_node_stiffness) c |= protocol::capability::kNodeStiffness;
-  if (scene_.coupling.mode == CouplingMode::concurrent) c |= protocol::capability::kConcurrentExchange;
+  if (scene_.coupling.mode == fdm_config::CouplingMode::concurrent) c |= protocol::capability::kConcurrentExchange;
   return c;
 }
 
 // coupling.mode = "concurrent" is not quietly run serial against a DEM side that cannot overlap.
 std::uint64_t CoupledFdmSide::required_capabilities() const {
-  return scene_.coupling.mode == CouplingMode::concurrent ? protocol::capability::kConcurrentExchange : 0;
+  return scene_.coupling.mode == fdm_config::CouplingMode::concurrent ? protocol::capability::kConcurrentExchange : 0;
 }
 
 // Protocol nodes: the clay's interface nodes walked so that the column lies on the left of every segment
@@ -626,7 +626,7 @@ void CoupledFdmSide::load_state(std::istream& i) {
     p.y = get<double>(i);
   }
   // Written by a concurrent run: the replies to the checkpoint's cycle and the one before (both still to act).
-  if (scene_.coupling.mode == CouplingMode::concurrent) {
+  if (scene_.coupling.mode == fdm_config::CouplingMode::concurrent) {
     if (cycle_offset_ == 0) throw std::runtime_error("coupled FDM checkpoint of cycle 0 cannot be resumed");
     const std::uint64_t limit = static_cast<std::uint64_t>(definition_.node_count()) + 16;
     for (const std::uint64_t c : {cycle_offset_ - 1, cycle_offset_}) {
@@ -648,7 +648,7 @@ void CoupledFdmSide::load_state(std::istream& i) {
   if (i.peek() != std::char_traits<char>::eof()) {
     throw std::runtime_error(fmt::format("coupled FDM checkpoint has data past its end: was it written in another "
                                          "coupling.mode than this run's (\"{}\")?",
-                                         scene_.coupling.mode == CouplingMode::concurrent ? "concurrent" : "serial"));
+                                         scene_.coupling.mode == fdm_config::CouplingMode::concurrent ? "concurrent" : "serial"));
   }
 }
 

@@ -4,12 +4,14 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 
 #include "demfdm/common/exit_codes.hpp"
 #include "demfdm/common/instability_error.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/common/version.hpp"
+#include "demfdm/fdm_config/fdm_scene.hpp"
 #include "demfdm/fdm_coupled/coupled_fdm_side.hpp"
 #include "demfdm/protocol/fdm_session.hpp"
 
@@ -17,10 +19,9 @@ namespace demfdm::fdm_coupled {
 namespace {
 
 ScenarioTable load_scene(const std::string& path) {
-  if (path.empty()) return ScenarioTable::from_string(default_unit_cell_scene_text(), "built-in default scene");
+  if (path.empty()) return ScenarioTable::from_string(fdm_config::default_unit_cell_scene_text(), "built-in default scene");
   return ScenarioTable::from_file(path);
 }
-
 
 }  // namespace
 
@@ -30,11 +31,11 @@ CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
                                          const protocol::TransportOpener& open_transport) {
   // Read and check everything that can be wrong before connecting: a bad scene is exit 2, not a peer error.
   std::optional<ScenarioTable> root;
-  std::optional<UnitCellScene> scene;
+  std::optional<fdm_config::UnitCellScene> scene;
   protocol::FdmSessionOptions session;
   try {
     root.emplace(load_scene(options.scene));
-    scene.emplace(read_unit_cell_scene(*root));
+    scene.emplace(fdm_config::read_unit_cell_scene(*root));
     if (!scene->cell.has_column()) {
       throw root->error("cell.column_length", "= 0: a coupled run needs a column (run the untreated cell with `fdm_server run`)");
     }
@@ -73,19 +74,33 @@ CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
   return {code, side->written_summary()};
 }
 
-int validate_unit_cell_scene(const std::string& path) {
+int validate_scene(const std::string& path) {
   try {
     const auto root = ScenarioTable::from_file(path);
-    if (!root.contains("cell")) {
-      std::fprintf(stderr, "scenario error: %s: missing required key 'cell' (a coupled unit-cell scene)\n", path.c_str());
+    if (!root.contains("cell") && !root.contains("fdm")) {
+      std::fprintf(stderr, "scenario error: %s: missing required key 'cell' (a coupled unit-cell scene) or 'fdm' (a "
+                   "standalone FDM scene)\n", path.c_str());
       return kExitUsageError;
     }
-    (void)read_unit_cell_scene(root);
+    if (root.contains("cell")) {
+      (void)fdm_config::read_unit_cell_scene(root);
+    } else {
+      (void)fdm_config::read_fdm_scene(root);
+    }
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitUsageError;
+  } catch (const std::invalid_argument& e) {
+    // A standalone scene's model checks (engine) that the reader's ranges do not cover.
+    std::fprintf(stderr, "scenario error: %s: %s\n", path.c_str(), e.what());
+    return kExitUsageError;
   }
   return kExitSuccess;
+}
+
+int print_owned_tables() {
+  for (const auto name : fdm_config::unit_cell_owned_tables()) std::printf("%.*s\n", static_cast<int>(name.size()), name.data());
+  return std::fflush(stdout) == 0 ? kExitSuccess : kExitRuntimeFailure;
 }
 
 bool is_unit_cell_scene(const std::string& path) {
@@ -99,7 +114,7 @@ bool is_unit_cell_scene(const std::string& path) {
 int run_untreated_cell(const std::string& path, const std::string& out_dir, double time_step, bool quiet) {
   try {
     auto root = load_scene(path);
-    UnitCellScene scene = read_unit_cell_scene(root);
+    fdm_config::UnitCellScene scene = fdm_config::read_unit_cell_scene(root);
     scene.cell.column_length = 0.0;
     scene.cell.plane_strain.column_half_width = 0.0;
     scene.cell.area_ratio = 0.0;

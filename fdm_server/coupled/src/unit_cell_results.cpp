@@ -23,7 +23,7 @@ std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", 
 
 }  // namespace
 
-UnitCellResults::UnitCellResults(const std::string& out_dir, const UnitCellScene& scene, const ScenarioTable* scenario)
+UnitCellResults::UnitCellResults(const std::string& out_dir, const fdm_config::UnitCellScene& scene, const ScenarioTable* scenario)
     : out_dir_(out_dir), file_(H5File::create((std::filesystem::path(out_dir) / "results.h5").string())) {
   if (scenario) {
     stamp_run_metadata(file_, *scenario, "fdm");

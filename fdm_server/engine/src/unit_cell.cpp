@@ -72,4 +72,21 @@ void apply_unit_cell_boundaries(FdmModel& model, const UnitCellMesh& mesh, doubl
   prescribe_velocity(model, mesh.top_nodes, fixity::y, 0.0, footing_velocity);
 }
 
+UnitCellMesh make_untreated_cell_mesh(const UnitCellGeometry& g) {
+  // The whole cell is one block; the x = 0 edge is the cell's symmetry axis.
+  UnitCellMesh mesh;
+  const auto x = graded_lines(0.0, g.cell_half_width, g.zones_across + g.zones_under_column, 1.0);
+  const auto y = graded_lines(0.0, g.height, g.zones_along_column, 1.0);
+  mesh.grid = make_rectangular_grid(x, y);
+  mesh.top_nodes = nodes_at_y(mesh.grid, g.height);
+  mesh.base_nodes = nodes_at_y(mesh.grid, 0.0);
+  mesh.outer_nodes = nodes_at_x(mesh.grid, g.cell_half_width);
+  mesh.axis_nodes = nodes_at_x(mesh.grid, 0.0);
+  if (g.distortion != 0.0) {
+    distort_interior_nodes(mesh.grid, g.distortion, g.distortion_seed);
+    validate_grid(mesh.grid);
+  }
+  return mesh;
+}
+
 }  // namespace demfdm::fdm

@@ -21,13 +21,16 @@
 #include "demfdm/fdm/measurement.hpp"
 #include "demfdm/fdm/solver.hpp"
 #include "demfdm/fdm_server/fdm_grid_output.hpp"
-#include "demfdm/fdm_server/fdm_scene.hpp"
+#include "demfdm/fdm_config/fdm_scene.hpp"
 
 namespace demfdm::fdm_server {
 
 namespace {
 
 using fdm::FdmModel;
+using fdm_config::FdmScene;
+using fdm_config::Stage;
+using fdm_config::VelocityChange;
 
 
 constexpr char kRunMagic[16] = "demfdm-fdm-run1";
@@ -70,7 +73,7 @@ RunPosition read_restart(const std::string& path, FdmModel& m) {
 
 void run_standalone(const StandaloneOptions& options) {
   const ScenarioTable root = ScenarioTable::from_file(options.scene_path);
-  FdmScene scene = read_fdm_scene(root);
+  FdmScene scene = fdm_config::read_fdm_scene(root);
   FdmModel& m = scene.model;
   RunPosition position;
   position.scene_hash = scene.text_hash;

@@ -1,7 +1,7 @@
 #pragma once
 #include "demfdm/fdm/model.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
-#include "demfdm/fdm_coupled/unit_cell_scene.hpp"
+#include "demfdm/fdm_config/unit_cell_scene.hpp"
 
 namespace demfdm::fdm_coupled {
 
@@ -12,11 +12,7 @@ struct ClayUnitCell {
   fdm::UnitCellMesh mesh;
 };
 
-// The untreated cell's grid (no column): one block over 0 <= x <= B with zones_across + zones_under_column
-// zones across and zones_along_column along; distorted like the treated one (geometry.distortion).
-fdm::UnitCellMesh make_untreated_cell_mesh(const fdm::UnitCellGeometry& geometry);
-
 // Without a column (cell.column_length = 0) the cell is a plain block: no interface nodes.
-ClayUnitCell build_clay_unit_cell(const UnitCellScene& scene);
+ClayUnitCell build_clay_unit_cell(const fdm_config::UnitCellScene& scene);
 
 }  // namespace demfdm::fdm_coupled

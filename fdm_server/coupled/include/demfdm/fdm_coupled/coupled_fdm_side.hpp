@@ -9,7 +9,7 @@
 
 #include "demfdm/fdm_coupled/clay_unit_cell.hpp"
 #include "demfdm/fdm_coupled/unit_cell_results.hpp"
-#include "demfdm/fdm_coupled/unit_cell_scene.hpp"
+#include "demfdm/fdm_config/unit_cell_scene.hpp"
 #include "demfdm/common/h5_file.hpp"
 #include "demfdm/fdm_server/fdm_grid_output.hpp"
 #include "demfdm/protocol/fdm_session.hpp"
@@ -40,7 +40,7 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
     bool progress_lines = true;  // JSON progress lines on stdout (read by scripts/demfdm)
     bool resume = false;         // continue from the checkpoint named by out_dir/checkpoint.toml
   };
-  CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* scenario, Options options);
+  CoupledFdmSide(const fdm_config::UnitCellScene& scene, const ScenarioTable* scenario, Options options);
   ~CoupledFdmSide() override;
 
   std::uint64_t offered_capabilities() const override;
@@ -90,7 +90,7 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   std::vector<double> side_x() const;
   std::vector<double> side_y() const;
 
-  UnitCellScene scene_;
+  fdm_config::UnitCellScene scene_;
   Options options_;
   ClayUnitCell cell_;
   std::unique_ptr<UnitCellResults> results_;

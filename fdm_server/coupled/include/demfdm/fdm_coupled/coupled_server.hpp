@@ -22,9 +22,14 @@ struct CoupledServeResult {
 CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
                                          const protocol::TransportOpener& open_transport);
 
-// `fdm_server validate SCENE`: reads the scene as the coupled mode would; 0 when valid, 2 with the
-// `scenario error:` line otherwise.
-int validate_unit_cell_scene(const std::string& path);
+// `fdm_server validate SCENE`: reads the scene as `fdm_server` would run it (a unit-cell scene, one with
+// [cell], as the coupled mode and the untreated run read it; else a standalone scene); 0 when valid, 2 with
+// the `scenario error:` line otherwise.
+int validate_scene(const std::string& path);
+
+// `fdm_server validate --print-owned-tables`: the top-level tables the FDM side owns in a unit-cell scene,
+// one per line (scripts/demfdm validate checks every table of a scene has exactly one owner).
+int print_owned_tables();
 
 // Runs the clay-only cell of a unit-cell scene (no column, same clay and loading) into `out_dir`:
 // the untreated reference of a coupled run. `time_step` s per cycle (the coupled run's, for a like-for-like

@@ -6,7 +6,7 @@
 #include "demfdm/common/h5_file.hpp"
 #include "demfdm/common/history_writer.hpp"
 #include "demfdm/common/scenario_table.hpp"
-#include "demfdm/fdm_coupled/unit_cell_scene.hpp"
+#include "demfdm/fdm_config/unit_cell_scene.hpp"
 
 namespace demfdm::fdm_coupled {
 
@@ -45,7 +45,7 @@ struct UnitCellSummary {
 // and code version as attributes) and DIR/summary.json at the end.
 class UnitCellResults {
  public:
-  UnitCellResults(const std::string& out_dir, const UnitCellScene& scene, const ScenarioTable* scenario);
+  UnitCellResults(const std::string& out_dir, const fdm_config::UnitCellScene& scene, const ScenarioTable* scenario);
   void append(const UnitCellHistoryRow& row);
   // Column-side node positions (bottom to top) at a snapshot.
   void interface_profile(std::uint64_t index, double settlement, std::uint64_t cycle, const std::vector<double>& x,

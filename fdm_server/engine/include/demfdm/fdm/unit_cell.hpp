@@ -51,6 +51,10 @@ struct UnitCellMesh {
 // interior nodes move: the interface, the footing, the base and the outer wall keep their lines.
 UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& geometry);
 
+// The untreated cell's grid (no column): one block over 0 <= x <= B with zones_across + zones_under_column
+// zones across and zones_along_column along; distorted like the treated one (geometry.distortion).
+UnitCellMesh make_untreated_cell_mesh(const UnitCellGeometry& geometry);
+
 // Standard cell boundaries: smooth rigid base (vy = 0), smooth rigid outer wall (vx = 0 at x = B), symmetry
 // below a floating column (vx = 0 at x = 0), and the smooth rigid footing over the clay's top moving at
 // footing_velocity (vy, negative = settling; vx free). Interface nodes other than the top one stay free:

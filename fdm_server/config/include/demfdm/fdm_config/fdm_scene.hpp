@@ -6,7 +6,7 @@
 #include "demfdm/common/scenario_table.hpp"
 #include "demfdm/fdm/model.hpp"
 
-namespace demfdm::fdm_server {
+namespace demfdm::fdm_config {
 
 // A set of boundary nodes named in a scene: nodes on the line x = at, y = at or radius = at (within a
 // relative tolerance), optionally limited to from <= other coordinate <= to.
@@ -53,4 +53,4 @@ struct FdmScene {
 // allowed (unknown keys included).
 FdmScene read_fdm_scene(const ScenarioTable& root);
 
-}  // namespace demfdm::fdm_server
+}  // namespace demfdm::fdm_config

@@ -1,80 +1,47 @@
-#include "demfdm/fdm_coupled/unit_cell_scene.hpp"
+#include "demfdm/fdm_config/unit_cell_scene.hpp"
 
 #include <fmt/format.h>
 
-#include <cmath>
-#include <numbers>
+#include <array>
 #include <stdexcept>
 
-#include "demfdm/fdm_coupled/clay_unit_cell.hpp"
-
-namespace demfdm::fdm_coupled {
+namespace demfdm::fdm_config {
 namespace {
 
-double degrees(double deg) { return deg * std::numbers::pi / 180.0; }
-
-// Bulk and shear modulus from Young's modulus and Poisson's ratio (plane strain uses the 3D moduli).
-void moduli(double young, double poisson, double& bulk, double& shear) {
-  bulk = young / (3.0 * (1.0 - 2.0 * poisson));
-  shear = young / (2.0 * (1.0 + poisson));
-}
+// The tables whose every key this reader checks (unknown keys refused). The shared ones, [cell], [loading],
+// [coupling], are the orchestrator's (scripts/demfdm_orchestrator/server_validation.py): here only the keys
+// read are checked, since the DEM side may read others there.
+constexpr std::array<std::string_view, 1> kOwnedTables{"clay"};
 
 }  // namespace
+
+std::span<const std::string_view> unit_cell_owned_tables() { return kOwnedTables; }
 
 UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
   UnitCellScene s;
   s.text = root.text();
   s.text_hash = root.text_hash();
   s.source = root.source_name();
-  root.ignore("title");
-  root.ignore("description");
-  root.ignore("column");
-  root.ignore("quick");
-  root.ignore("dem");
 
   s.cell = read_unit_cell_dimensions(root.table("cell"));
 
   const auto clay = root.table("clay");
-  const std::string model = clay.string("model", "mohr_coulomb", {"elastic", "mohr_coulomb", "mcc"});
+  const auto model = read_material_model(clay, "model", fdm::ConstitutiveModel::mohr_coulomb);
   s.clay.density = clay.real("density", 1700.0, RealRange::positive());
   s.clay.gravity = clay.real("gravity", 9.81, RealRange::non_negative());
   s.clay.k0 = clay.real("k0", 0.6, RealRange::open_closed(0.0, 3.0));
   s.clay.initial_vertical_stress = clay.real("initial_vertical_stress", 0.0, RealRange::non_negative());
   s.clay.local_damping = clay.real("local_damping", 0.8, RealRange::closed_open(0.0, 1.0));
-  if (model == "elastic") {
-    s.clay.model = ClayModel::elastic;
-    const auto e = clay.table("elastic");
-    moduli(e.real("young", RealRange::positive()), e.real("poisson", RealRange::closed_open(0.0, 0.5)),
-           s.clay.elastic.bulk_modulus, s.clay.elastic.shear_modulus);
-  } else if (model == "mohr_coulomb") {
-    s.clay.model = ClayModel::mohr_coulomb;
-    const auto m = clay.table("mohr_coulomb");
-    auto& p = s.clay.mohr_coulomb;
-    moduli(m.real("young", RealRange::positive()), m.real("poisson", RealRange::closed_open(0.0, 0.5)),
-           p.bulk_modulus, p.shear_modulus);
-    p.cohesion = m.real("cohesion", RealRange::non_negative());
-    const double phi = m.real("friction_angle", 0.0, RealRange::closed_open(0.0, 90.0));
-    p.friction_angle = degrees(phi);
-    p.dilation_angle = degrees(m.real("dilation_angle", 0.0, RealRange::closed(0.0, phi)));
-    p.tension_limit = m.real("tension_limit", 0.0, RealRange::non_negative());
-  } else {
-    s.clay.model = ClayModel::modified_cam_clay;
-    const auto m = clay.table("mcc");
-    auto& p = s.clay.cam_clay;
-    p.lambda = m.real("lambda", RealRange::positive());
-    p.kappa = m.real("kappa", RealRange::open(0.0, p.lambda));
-    p.critical_state_ratio = m.real("critical_state_ratio", RealRange::positive());
-    p.poisson_ratio = m.real("poisson", RealRange::closed_open(0.0, 0.5));
-    s.clay.overconsolidation_ratio = m.real("ocr", 1.0, RealRange::at_least(1.0));
-    s.clay.initial_void_ratio = m.real("initial_void_ratio", RealRange::positive());
-    s.clay.pore_fluid_stiffness = m.real("pore_fluid_stiffness", 0.0, RealRange::non_negative());
-    if (s.clay.initial_vertical_stress <= 0.0 && s.clay.gravity <= 0.0) {
-      throw m.error("lambda", "needs a non-zero initial stress: set 'clay.initial_vertical_stress' > 0 or gravity");
-    }
+  const auto parameters = clay.table(material_model_name(model));
+  s.clay.material = read_material_parameters(parameters, model);
+  if (model == fdm::ConstitutiveModel::modified_cam_clay && s.clay.initial_vertical_stress <= 0.0 &&
+      s.clay.gravity <= 0.0) {
+    throw parameters.error("lambda", "needs a non-zero initial stress: set 'clay.initial_vertical_stress' > 0 or gravity");
   }
   // Unused model tables are accepted (a scene may carry parameters of several models to switch between).
-  for (const char* t : {"elastic", "mohr_coulomb", "mcc"}) {
-    if (clay.contains(t) && std::string(t) != model) clay.ignore(t);
+  for (const auto other : {fdm::ConstitutiveModel::elastic, fdm::ConstitutiveModel::mohr_coulomb,
+                           fdm::ConstitutiveModel::modified_cam_clay}) {
+    if (other != model && clay.contains(material_model_name(other))) clay.ignore(material_model_name(other));
   }
 
   auto& g = s.grid;
@@ -99,7 +66,7 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
       // Both grids a run builds: the treated cell's and its untreated reference's (the clay alone).
       try {
         if (s.cell.has_column()) (void)fdm::make_unit_cell_mesh(g);
-        (void)make_untreated_cell_mesh(g);
+        (void)fdm::make_untreated_cell_mesh(g);
       } catch (const std::invalid_argument& e) {
         throw grid->error("distortion", fmt::format("= {} folds the grid ({}); lower it or change "
                                                     "'clay.grid.distortion_seed'", g.distortion, e.what()));
@@ -134,7 +101,9 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
     s.coupling.use_node_stiffness = c->boolean("use_node_stiffness", true);
     s.coupling.stiffness_factor = c->real("stiffness_factor", 512.0, RealRange::closed(1.0, 1.0e6));
   }
-  root.finish();
+  for (const auto name : kOwnedTables) {
+    if (const auto owned = root.optional_table(name)) owned->finish();
+  }
   return s;
 }
 
@@ -169,4 +138,4 @@ snapshot_settlements = []
 )";
 }
 
-}  // namespace demfdm::fdm_coupled
+}  // namespace demfdm::fdm_config

@@ -1,9 +1,10 @@
-#include "demfdm/fdm_server/fdm_scene.hpp"
+#include "demfdm/fdm_config/fdm_scene.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,8 +14,9 @@
 #include "demfdm/fdm/grid_generation.hpp"
 #include "demfdm/fdm/initial_stress.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
+#include "demfdm/fdm_config/material_assignment.hpp"
 
-namespace demfdm::fdm_server {
+namespace demfdm::fdm_config {
 
 namespace {
 
@@ -100,12 +102,9 @@ fdm::Grid read_grid(const ScenarioTable& fdm_table) {
   return fdm::make_unit_cell_mesh(u).grid;
 }
 
-double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
-
 void read_materials(const ScenarioTable& fdm_table, FdmModel& m, std::vector<std::function<void()>>& after_stress) {
   const auto tables = fdm_table.table_array("materials", ArraySize::between(1, 64));
   std::vector<int> owner(static_cast<std::size_t>(m.grid.zone_count()), -1);
-  std::vector<std::vector<double>> regions;
   for (std::size_t k = 0; k < tables.size(); ++k) {
     const auto region = tables[k].real_array("region", {-1e300, 1e300, -1e300, 1e300}, ArraySize::exactly(4),
                                              RealRange::any());
@@ -127,40 +126,12 @@ void read_materials(const ScenarioTable& fdm_table, FdmModel& m, std::vector<std
     for (std::int32_t z = 0; z < m.grid.zone_count(); ++z) {
       if (owner[z] == static_cast<int>(k)) zones.push_back(z);
     }
-    const std::string model = t.string("model", {"elastic", "mohr_coulomb", "modified_cam_clay"});
+    const auto model = fdm_config::read_material_model(t, "model", std::nullopt);
     const double density = t.real("density", RealRange::open(0.0, 1e5));
-    const double pore = t.real("pore_stiffness", 0.0, RealRange::closed(0.0, 1e12));
+    const auto material = fdm_config::read_material_parameters(t, model);
     if (zones.empty()) continue;
-    if (model == "elastic") {
-      fdm::assign_elastic(m, zones,
-                          {t.real("bulk_modulus", RealRange::open(0.0, 1e13)), t.real("shear_modulus", RealRange::open(0.0, 1e13))},
-                          density);
-    } else if (model == "mohr_coulomb") {
-      fdm::MohrCoulombProperties p;
-      p.bulk_modulus = t.real("bulk_modulus", RealRange::open(0.0, 1e13));
-      p.shear_modulus = t.real("shear_modulus", RealRange::open(0.0, 1e13));
-      p.cohesion = t.real("cohesion", RealRange::closed(0.0, 1e10));
-      p.friction_angle = radians(t.real("friction_angle", RealRange::closed_open(0.0, 85.0)));
-      p.dilation_angle = radians(t.real("dilation_angle", 0.0, RealRange::closed(0.0, p.friction_angle * 180.0 / std::numbers::pi)));
-      p.tension_limit = t.real("tension_limit", 0.0, RealRange::closed(0.0, 1e10));
-      fdm::assign_mohr_coulomb(m, zones, p, density);
-    } else {
-      fdm::CamClayProperties p;
-      p.lambda = t.real("lambda", RealRange::open(0.0, 5.0));
-      p.kappa = t.real("kappa", RealRange::open(0.0, p.lambda));
-      p.critical_state_ratio = t.real("critical_state_ratio", RealRange::open(0.0, 3.0));
-      p.poisson_ratio = t.real("poisson_ratio", RealRange::open(-1.0, 0.5));
-      p.minimum_mean_stress = t.real("minimum_mean_stress", 1.0, RealRange::positive());
-      const double ocr = t.real("overconsolidation_ratio", 1.0, RealRange::closed(1.0, 100.0));
-      const double n_line = t.real("nc_line_volume", 0.0, RealRange::closed(0.0, 10.0));
-      const double e0 = t.real("initial_void_ratio", 0.0, RealRange::closed(0.0, 10.0));
-      if (n_line == 0.0 && e0 == 0.0) {
-        fail(t, "initial_void_ratio", "(missing)", "Cam clay needs initial_void_ratio > 0 or nc_line_volume > 0");
-      }
-      fdm::assign_cam_clay(m, zones, p, density);
-      after_stress.push_back([&m, zones, ocr, n_line, e0] { fdm::set_cam_clay_state(m, zones, ocr, n_line, e0); });
-    }
-    if (pore > 0.0) fdm::set_pore_fluid(m, zones, pore);
+    fdm_config::assign_material(m, zones, material, density);
+    after_stress.push_back([&m, zones, material] { fdm_config::set_material_initial_state(m, zones, material); });
   }
 }
 
@@ -283,4 +254,4 @@ FdmScene read_fdm_scene(const ScenarioTable& root) {
   return scene;
 }
 
-}  // namespace demfdm::fdm_server
+}  // namespace demfdm::fdm_config

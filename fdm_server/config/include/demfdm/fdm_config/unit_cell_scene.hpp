@@ -1,32 +1,26 @@
 #pragma once
 #include <cstdint>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "demfdm/common/scenario_table.hpp"
 #include "demfdm/common/unit_cell_dimensions.hpp"
-#include "demfdm/fdm/materials.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
+#include "demfdm/fdm_config/material_parameters.hpp"
 
-namespace demfdm::fdm_coupled {
-
-enum class ClayModel : std::uint8_t { elastic, mohr_coulomb, modified_cam_clay };
+namespace demfdm::fdm_config {
 
 // The FDM side's part of a coupled unit-cell scenario (scenarios/stone_column_unit_cell.toml): the clay,
 // its grid, the footing and the coupling settings. [cell] is shared with the DEM side; [column] belongs to
 // the DEM side and is not read here.
 struct ClaySettings {
-  ClayModel model = ClayModel::mohr_coulomb;
+  MaterialParameters material;     // clay.model and the table [clay.<model>] (material_parameters.hpp)
   double density = 1700.0;         // kg/m^3
   double gravity = 9.81;           // m/s^2
   double k0 = 0.6;                 // lateral earth pressure coefficient at rest
   double initial_vertical_stress = 0.0;  // Pa (compression positive): surcharge at the surface
-  fdm::ElasticProperties elastic;
-  fdm::MohrCoulombProperties mohr_coulomb;
-  fdm::CamClayProperties cam_clay;
-  double overconsolidation_ratio = 1.0;
-  double initial_void_ratio = 1.5;
-  double pore_fluid_stiffness = 0.0;  // K_w / n (Pa); 0: drained
   double local_damping = 0.8;
 };
 
@@ -73,13 +67,18 @@ struct UnitCellScene {
   std::string source;
 };
 
-// Reads [cell], [clay], [clay.grid], [loading], [coupling]; accepts [column], [quick] and [dem] without
-// reading them (other tools' sections); rejects every other unknown key. Errors are ScenarioError naming the
-// file, key, value and what is allowed.
+// Reads [cell], [clay], [clay.grid], [loading], [coupling]. Unknown keys in [clay], the FDM side's own
+// table, are refused; in the shared tables [cell], [loading] and [coupling] the keys read here are checked
+// and others left to the DEM side; other tables are not looked at (scripts/demfdm validate checks that each
+// table of a scene has one owner). Errors are ScenarioError naming the file, key, value and what is allowed.
 UnitCellScene read_unit_cell_scene(const ScenarioTable& root);
+
+// The top-level tables the FDM side owns in a coupled unit-cell scene: it refuses their unknown keys
+// (`fdm_server validate --print-owned-tables` prints them, one per line).
+std::span<const std::string_view> unit_cell_owned_tables();
 
 // The built-in default scene of fdm_server (used when started without --scene): the stone-column unit cell,
 // small and short enough for a conformance run.
 const char* default_unit_cell_scene_text();
 
-}  // namespace demfdm::fdm_coupled
+}  // namespace demfdm::fdm_config
