@@ -185,6 +185,10 @@ def _validate_sides(commands, scene, console):
     for label, (argv, own) in commands.items():
         if own:
             server_validation.validate_with_server(f"{label}_server", argv, scene, console.note)
+    # Who owns each table is known only when both sides are ours (a swapped side declares none).
+    if all(own for _, own in commands.values()):
+        server_validation.check_table_ownership_with_servers({label: argv for label, (argv, _) in commands.items()},
+                                                              scene, console.note)
 
 
 def _summary(run, code):

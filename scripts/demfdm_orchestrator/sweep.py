@@ -145,12 +145,13 @@ def validate_variants(variants, commands, note, out_dir):
             os.makedirs(os.path.dirname(scene))
             with open(scene, "w", encoding="utf-8") as f:
                 f.write(v.text)
-            for label, argv in commands.items():
-                try:
+            try:
+                for label, argv in commands.items():
                     server_validation.validate_with_server(f"{label}_server", argv, scene, note)
-                except OrchestratorError as e:
-                    message = str(e).replace(scene, os.path.join(out_dir, v.name, "scenario.toml"))
-                    raise OrchestratorError(f"variant '{v.name}': {message}", e.code) from None
+                server_validation.check_table_ownership_with_servers(commands, scene, note)
+            except OrchestratorError as e:
+                message = str(e).replace(scene, os.path.join(out_dir, v.name, "scenario.toml"))
+                raise OrchestratorError(f"variant '{v.name}': {message}", e.code) from None
 
 
 def override_keys(variants):

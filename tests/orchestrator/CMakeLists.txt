@@ -6,7 +6,7 @@ file(MAKE_DIRECTORY ${demfdm_orchestrator_scratch})
 
 set(demfdm_orchestrator_tests
   TomlWriterTest ProgressDisplayTest MockRunTest PeerLossTest HungPeerTest InterruptTest BadInputTest
-  ServerValidationTest ProgressRunTest ResumeTest OrphanTest PlotStepTest)
+  ServerValidationTest TableOwnershipTest ProgressRunTest ResumeTest OrphanTest PlotStepTest)
 foreach(test_class IN LISTS demfdm_orchestrator_tests)
   add_test(NAME orchestrator.${test_class}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/orchestrator_test.py

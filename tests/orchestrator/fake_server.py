@@ -7,6 +7,9 @@ binary protocol. The role is --role, or else the program's name (a link named de
 
 Scenario keys it reads (table [fake]): invalid = ["dem"|"fdm", ...] makes `validate` reject the scene for those
 roles; no_validate = true makes it answer `validate` like a server built before that subcommand.
+`validate --print-owned-tables` prints the role's tables: dem owns [dem], fdm owns [fdm] and [fake], unless the
+environment variable FAKE_OWNED_TABLES holds a JSON object {"dem": [...], "fdm": [...]}, or "old" to answer
+like a server built before that flag.
 Each run writes its command line to OUT/fake_<role>.argv.json; the FDM side writes OUT/fake_fdm.ready once it
 handles SIGINT; a DEM side that gets SIGINT writes OUT/fake_dem.sigint.
 """
@@ -42,6 +45,20 @@ def validate(role, scene_path):
         print(f"scenario error: {scene_path}: key 'fake.invalid' = {fake['invalid']!r} rejects the {role} side; "
               "allowed: a list without it", file=sys.stderr)
         return 2
+    return 0
+
+
+DEFAULT_OWNED_TABLES = {"dem": ["dem"], "fdm": ["fdm", "fake"]}
+
+
+def print_owned_tables(role):
+    setting = os.environ.get("FAKE_OWNED_TABLES")
+    if setting == "old":
+        print("validate: The following argument was not expected: --print-owned-tables", file=sys.stderr)
+        return 2
+    owned = json.loads(setting) if setting else DEFAULT_OWNED_TABLES
+    for name in owned.get(role, []):
+        print(name)
     return 0
 
 
@@ -181,9 +198,12 @@ def main():
     p.add_argument("--progress", type=int, default=0, help="a progress line every N cycles (FDM side)")
     p.add_argument("--ignore-lost-peer", action="store_true",
                    help="keep running (sleeping) when the session fails, as a hung server would")
+    p.add_argument("--print-owned-tables", action="store_true")
     p.add_argument("rest", nargs="*")
     o = p.parse_args()
     role = o.role or ("dem" if "dem" in os.path.basename(sys.argv[0]) else "fdm")
+    if o.rest[:1] == ["validate"] and o.print_owned_tables and len(o.rest) == 1:
+        return print_owned_tables(role)
     if o.rest[:1] == ["validate"]:
         if len(o.rest) != 2:
             print("usage: validate SCENE", file=sys.stderr)

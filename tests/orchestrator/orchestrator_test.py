@@ -43,9 +43,9 @@ class ScratchTestCase(unittest.TestCase):
         if not self._outcome.result.errors and not self._outcome.result.failures:
             shutil.rmtree(self.tmp, ignore_errors=True)
 
-    def demfdm(self, *args, timeout=60):
+    def demfdm(self, *args, timeout=60, env=None):
         return subprocess.run([CONFIG.demfdm, *args], capture_output=True, text=True, timeout=timeout,
-                              stdin=subprocess.DEVNULL)
+                              stdin=subprocess.DEVNULL, env=None if env is None else {**os.environ, **env})
 
     def start(self, *args):
         return subprocess.Popen([CONFIG.demfdm, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -76,6 +76,8 @@ class ScratchTestCase(unittest.TestCase):
     def fake_bin_dir(self):
         """A directory with dem_server and fdm_server that are fake_server.py."""
         bin_dir = os.path.join(self.tmp, "bin")
+        if os.path.isdir(bin_dir):
+            return bin_dir
         os.makedirs(bin_dir)
         for name in ("dem_server", "fdm_server"):
             os.symlink(FAKE, os.path.join(bin_dir, name))
@@ -543,6 +545,63 @@ class ServerValidationTest(ScratchTestCase):
         self.assertIn("dem_server cannot validate scenarios", done.stderr)
 
 
+class TableOwnershipTest(ScratchTestCase):
+    """Every table of a scenario has one owner: a side (`SERVER validate --print-owned-tables`), the
+    orchestrator (title, [quick], ...) or the shared list ([cell], [loading], [coupling])."""
+
+    def check_refused(self, scenario, needles, env=None, also_run=False):
+        bin_dir = self.fake_bin_dir()
+        scene = self.write_scenario(scenario)
+        runs = [["run", scene, "--out", self.out, "--no-plots"]] if also_run else []
+        for args in [["validate", scene]] + runs:
+            done = self.demfdm(*args, "--bin-dir", bin_dir, env=env)
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertIn(f"scenario error: {scene}: table ", done.stderr)
+            for needle in needles:
+                self.assertIn(needle, done.stderr)
+            self.assertFalse(os.path.exists(self.out))
+
+    def test_owned_tables_pass(self):
+        bin_dir = self.fake_bin_dir()
+        scene = self.write_scenario('title = "t"\n[dem]\na = 1\n[fdm.grid]\nb = 2\n[cell]\nheight = 1.0\n'
+                                    '[quick]\n"dem.a" = 2\n')
+        done = self.demfdm("validate", scene, "--bin-dir", bin_dir, "--quick")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertNotIn("ownership", done.stderr)
+
+    def test_table_nobody_owns_stops_before_launch(self):
+        self.check_refused("[dem]\na = 1\n[colum]\nb = 2\n", ["table 'colum' is owned by no side",
+                                                             "dem_server owns dem", "fdm_server owns fdm, fake"],
+                           also_run=True)
+        # A top-level key outside every table too (a typo of the orchestrator's title).
+        self.check_refused('titel = "x"\n[dem]\na = 1\n', ["table 'titel' is owned by no side"])
+
+    def test_table_two_sides_own_stops_before_launch(self):
+        owners = json.dumps({"dem": ["dem", "fdm.grid"], "fdm": ["fdm"]})
+        self.check_refused("[fdm.grid]\nzones = 4\n", ["table 'fdm.grid' is owned by both dem_server and fdm_server"],
+                           env={"FAKE_OWNED_TABLES": owners})
+        # A side may not own a shared table: the other side may read keys there it does not know.
+        owners = json.dumps({"dem": ["dem"], "fdm": ["fdm", "cell"]})
+        self.check_refused("[cell]\nheight = 1.0\n",
+                           ["table 'cell' is owned by both fdm_server and the orchestrator's shared list"],
+                           env={"FAKE_OWNED_TABLES": owners})
+
+    def test_part_of_a_table_owned_leaves_the_rest_unowned(self):
+        owners = json.dumps({"dem": ["dem.column"], "fdm": ["fdm"]})
+        self.check_refused("[dem.column]\nn = 4\n[dem.ball]\nkn = 1.0\n", ["table 'dem.ball' is owned by no side"],
+                           env={"FAKE_OWNED_TABLES": owners})
+
+    def test_servers_that_do_not_declare_tables_are_noted(self):
+        bin_dir = self.fake_bin_dir()
+        scene = self.write_scenario("[nobody]\na = 1\n")
+        done = self.demfdm("validate", scene, "--bin-dir", bin_dir, env={"FAKE_OWNED_TABLES": "old"})
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("dem_server does not declare its tables", done.stderr)
+        # A swapped side declares nothing: the check is left out.
+        done = self.demfdm("validate", scene, "--bin-dir", bin_dir, "--fdm-cmd", CONFIG.mock_fdm)
+        self.assertEqual(done.returncode, 0, done.stderr)
+
+
 class ProgressRunTest(ScratchTestCase):
     def test_progress_events_drive_the_display_and_other_lines_pass_through(self):
         done = self.demfdm("run", TINY, "--out", self.out, "--dem-cmd", f"{FAKE} --role dem",
@@ -682,6 +741,41 @@ class RealServerTest(ScratchTestCase):
                 self.assertEqual(done.returncode, 2, done.stderr)
                 self.assertIn(f"scenario error: {scene}: key '{key}' = -1", done.stderr)
                 self.assertFalse(os.path.exists(self.out))
+
+    def owned_tables(self, server):
+        done = subprocess.run([os.path.join(CONFIG.bin_dir, server), "validate", "--print-owned-tables"],
+                              capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+        return done.returncode, done.stdout.split()
+
+    def test_fdm_server_owns_the_tables_it_checks_and_no_shared_one(self):
+        import demfdm_orchestrator.server_validation as server_validation
+        code, owned = self.owned_tables("fdm_server")
+        self.assertEqual(code, 0)
+        self.assertIn("clay", owned)
+        for name in owned:
+            self.assertNotIn(name.split(".")[0], server_validation.SHARED_TABLES + server_validation.ORCHESTRATOR_TABLES)
+        # An unknown key in an owned table is refused by fdm_server itself; the same key in a shared table is not.
+        for table, refused in (("clay", True), ("loading", False)):
+            scene = self.scenario("stone_column_unit_cell.toml", {})
+            with open(scene, "a", encoding="utf-8") as f:
+                f.write(f"\n[{table}.probe]\nunknown_probe_key = 1\n")
+            done = subprocess.run([os.path.join(CONFIG.bin_dir, "fdm_server"), "validate", scene],
+                                  capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL)
+            self.assertEqual(done.returncode, 2 if refused else 0, done.stderr)
+
+    def test_every_table_of_the_shipped_scenarios_has_one_owner(self):
+        if self.owned_tables("dem_server")[0] != 0:
+            self.skipTest("this dem_server does not declare its tables (validate --print-owned-tables)")
+        for name in ("stone_column_unit_cell.toml", "stone_column_floating.toml", "stone_column_end_bearing.toml"):
+            done = self.demfdm("validate", os.path.join(CONFIG.source_dir, "scenarios", name), "--bin-dir",
+                               CONFIG.bin_dir)
+            self.assertEqual(done.returncode, 0, done.stderr)
+        scene = self.scenario("stone_column_unit_cell.toml", {})
+        with open(scene, "a", encoding="utf-8") as f:
+            f.write("\n[colum]\nlayers = 3\n")
+        done = self.demfdm("validate", scene, "--bin-dir", CONFIG.bin_dir)
+        self.assertEqual(done.returncode, 2, done.stderr)
+        self.assertIn(f"scenario error: {scene}: table 'colum' is owned by no side", done.stderr)
 
 
 def main():
