@@ -3,7 +3,7 @@
 cli                the command line (run, resume, validate) and the order of the steps
 scenario_file      reading the scenario, [quick] overrides, DIR/scenario.toml
 toml_writer        TOML text for what tomllib reads
-server_validation  `dem_server validate SCENE` / `fdm_server validate SCENE`
+server_validation  `dem_server validate SCENE` / `fdm_server validate SCENE`; every table owned once
 coupled_run        transports, command lines, DIR/session.token, DIR/pids.json, launching the pair
 sides              a running side: a child process, or an MPI rank
 mpi_rank           wrapper of one MPI rank that records its pid and exit code
