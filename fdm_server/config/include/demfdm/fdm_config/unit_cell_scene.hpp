@@ -13,8 +13,8 @@
 namespace demfdm::fdm_config {
 
 // The FDM side's part of a coupled unit-cell scenario (scenarios/stone_column_unit_cell.toml): the clay,
-// its grid, the footing and the coupling settings. [cell] is shared with the DEM side; [column] belongs to
-// the DEM side and is not read here.
+// its grid, the footing and the coupling settings. [clay] is the FDM side's own table; [cell], [loading] and
+// [coupling] are shared with the DEM side (read_unit_cell_scene says what that means for their keys).
 struct ClaySettings {
   MaterialParameters material;     // clay.model and the table [clay.<model>] (material_parameters.hpp)
   double density = 1700.0;         // kg/m^3
