@@ -20,7 +20,7 @@ void add_server_options(CLI::App& app, ServerOptions& o) {
   app.add_option("--io-timeout", o.io_timeout_seconds, "seconds a silent peer is tolerated (default 30)")
       ->check(CLI::Range(0.05, 86400.0));
   app.add_option("--scene", o.scene, "scenario file (default: the built-in default scene)");
-  app.add_option("--out", o.out_dir, "directory for this side's output files (default: .)");
+  app.add_option("--out", o.out_dir, "directory for this side's output files (default: none, no files are written)");
   app.add_flag("--resume", o.resume, "continue from the last checkpoint in --out (DIR/checkpoint.toml)");
 }
 

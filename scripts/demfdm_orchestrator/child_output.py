@@ -9,18 +9,35 @@ from .progress_display import parse_event
 
 
 class LogFile:
-    def __init__(self, path, append):
+    """DIR/dem.log or fdm.log. A log that can no longer be written (disk full) is reported once and then skipped:
+    the reader threads must go on draining the child's pipes, and the lines still reach our terminal."""
+
+    def __init__(self, path, append, console=None):
+        self.path = path
         self._file = open(path, "a" if append else "w", encoding="utf-8", errors="replace")
         self._lock = threading.Lock()
+        self._console = console
+        self.failed = None  # the OSError that stopped the log
 
     def line(self, text):
         with self._lock:
-            self._file.write(text + "\n")
-            self._file.flush()
+            if self.failed is not None:
+                return
+            try:
+                self._file.write(text + "\n")
+                self._file.flush()
+            except (OSError, ValueError) as e:
+                self.failed = e
+                if self._console is not None:
+                    self._console.note(f"warning: {self.path}: {getattr(e, 'strerror', None) or e}: "
+                                       "this log stops here")
 
     def close(self):
         with self._lock:
-            self._file.close()
+            try:
+                self._file.close()
+            except OSError:
+                pass
 
 
 class SideOutput:

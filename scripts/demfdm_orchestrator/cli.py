@@ -1,5 +1,6 @@
 """The command line of scripts/demfdm: run, resume and validate."""
 import argparse
+import errno
 import json
 import math
 import os
@@ -9,15 +10,18 @@ import subprocess
 import sys
 import tempfile
 
-from . import coupled_run, scenario_file, server_validation, sweep
+from . import coupled_run, resume_check, scenario_file, server_validation, sweep
 from .console import Console
 from .errors import EXIT_MEANINGS, EXIT_OK, EXIT_RUNTIME_FAILURE, EXIT_USAGE_ERROR, OrchestratorError
+from .output_lock import OutputLock
 from .progress_display import ProgressDisplay
 from .supervisor import describe_exit
 
 DEFAULT_SCENARIO = os.path.join("scenarios", "stone_column_unit_cell.toml")
 DEFAULT_IO_TIMEOUT_S = 30.0
 RUN_RECORD = "run.json"
+# A directory that cannot be written at all is a usage error (exit 2); running out of space is exit 1.
+UNWRITABLE_ERRNOS = (errno.EROFS, errno.EACCES, errno.EPERM)
 UNTREATED_DIR = "untreated"
 UNTREATED_OUTPUTS = ("results.h5", "summary.json", "fdm.h5", "fdm.xdmf")
 
@@ -39,6 +43,7 @@ subcommands:
 
 what lands in DIR:
   scenario.toml   the scenario both sides ran (a copy, or with --quick the [quick] overrides applied)
+  .lock           held (flock) by the run, resume or sweep using DIR, with its pid; free once it has ended
   session.token   random session token, mode 0600; both sides must present it in the handshake
   dem.log fdm.log each side's stderr (and stdout lines other than progress events)
   mpirun.log      (mpi transport) mpirun's own messages
@@ -51,10 +56,14 @@ what lands in DIR:
   plots/          after a successful run: the figures of scripts/plot_results DIR (skipped with --no-plots)
   plus whatever the servers write there (--out DIR): histories, snapshots, checkpoints, plots.
 
-exit codes (the worst of the two sides; a side ended by a signal counts as 1):
+exit codes (the root cause's: the side that failed first with its own fault, printed as "first failure:";
+the other side is ended 2 s after it; a side ended by a signal counts as 1):
   0 ok (also a run interrupted with Ctrl-C in which both sides ended cleanly)
-  1 numerical or runtime failure
-  2 usage or scenario error (nothing was launched when the check before the launch failed)
+  1 numerical or runtime failure; also a file of DIR that cannot be written (disk full: "error:" names it)
+  2 usage or scenario error (nothing was launched when the check before the launch failed); also: DIR in use
+    by another run, resume, or sweep (its pid is named; nothing of it is touched); DIR not writable at all
+    (read-only, permission); resume without a readable checkpoint pair, or with a scenario.toml other than
+    the checkpoint's (DIR is left exactly as it was)
   3 protocol or peer error (e.g. the other side died or went silent for --io-timeout)
 
 swapping a side:
@@ -112,7 +121,7 @@ def build_parser(repo_root):
                          formatter_class=argparse.RawDescriptionHelpFormatter,
                          description="Validates SCENARIO.toml, writes DIR/scenario.toml and DIR/session.token,\n"
                                      "launches the DEM side (listening) and the FDM side (connecting), shows\n"
-                                     "progress and returns the worst exit code.", epilog=EPILOG)
+                                     "progress and returns the root cause's exit code.", epilog=EPILOG)
     run.add_argument("scenario", nargs="?", metavar="SCENARIO.toml",
                      help=f"scenario file (default: {DEFAULT_SCENARIO} of this repository)")
     run.add_argument("--out", required=True, metavar="DIR", help="output directory (created if needed)")
@@ -192,6 +201,12 @@ def _summary(run, code):
             f"{describe_exit(run.fdm)} -> exit {code} ({EXIT_MEANINGS.get(code, '?')})")
     if run.interrupted:
         text += "; interrupted by the user"
+    cause = run.root_cause()
+    if cause is not None:
+        text += f"\nfirst failure: the {cause.label.upper()} side ({cause.name}), {describe_exit(cause)}"
+        line = run.last_error(cause)
+        if line:
+            text += f": {line}"
     return text
 
 
@@ -322,7 +337,7 @@ def _launch(repo_root, plan, no_plots, console, untreated_fdm=None):
     run = coupled_run.CoupledRun(plan, console, progress)
     code = run.run()
     console.note(_summary(run, code))
-    _record_result(plan.out_dir, run, code)
+    _record_result(plan.out_dir, run, code, console)
     rate = _loading_rate_line(plan.out_dir)
     if rate:
         console.note(rate)
@@ -341,7 +356,7 @@ def _untreated_server(args, fdm_command):
     return argv[0] if own and not args.no_untreated else None
 
 
-def _record_result(out_dir, run, code):
+def _record_result(out_dir, run, code, console):
     """Adds how the last run or resume ended to DIR/run.json, for scripts that look at DIR later."""
     path = os.path.join(out_dir, RUN_RECORD)
     try:
@@ -353,7 +368,10 @@ def _record_result(out_dir, run, code):
         record = {}
     record["last_result"] = {"exit_code": code, "dem_exit": run.dem.poll(), "fdm_exit": run.fdm.poll(),
                              "interrupted": run.interrupted, "resumed": run.plan.resume}
-    _write_run_record(out_dir, record)
+    try:
+        _write_run_record(out_dir, record)
+    except OSError as e:  # the run's own exit code stands
+        console.note(f"warning: cannot record the result in {os.path.join(out_dir, RUN_RECORD)}: {e.strerror}")
 
 
 def _write_run_record(out_dir, record):
@@ -380,10 +398,13 @@ def command_run(args, repo_root, console):
     _validate_sides(commands, source, console)
 
     out_dir = os.path.abspath(args.out)
-    try:
-        os.makedirs(out_dir, exist_ok=True)
-    except OSError as e:
-        raise OrchestratorError(f"--out {args.out}: cannot create the directory: {e.strerror}") from None
+    with OutputLock(out_dir, "--out") as lock:
+        lock.record_holder()
+        return _run_locked(args, repo_root, console, source, text, note, commands, transport, out_dir)
+
+
+def _run_locked(args, repo_root, console, source, text, note, commands, transport, out_dir):
+    """command_run once DIR is ours."""
     if os.path.exists(os.path.join(out_dir, "session.token")):
         console.note(f"{out_dir} holds an earlier run: its files are overwritten")
     scene = os.path.join(out_dir, "scenario.toml")
@@ -409,6 +430,12 @@ def command_resume(args, repo_root, console):
     out_dir = os.path.abspath(args.dir)
     if not os.path.isdir(out_dir):
         raise OrchestratorError(f"resume: {args.dir}: no such directory")
+    with OutputLock(out_dir, "resume") as lock:
+        return _resume_locked(args, repo_root, console, out_dir, lock)
+
+
+def _resume_locked(args, repo_root, console, out_dir, lock):
+    """command_resume once DIR is ours: every check before anything in DIR is written."""
     scene = os.path.join(out_dir, "scenario.toml")
     token_file = os.path.join(out_dir, "session.token")
     missing = [os.path.basename(p) for p in (scene, token_file) if not os.path.isfile(p)]
@@ -442,6 +469,8 @@ def command_resume(args, repo_root, console):
         except argparse.ArgumentTypeError as e:
             raise OrchestratorError(f"resume: {record_path}: io_timeout: {e}") from None
     _validate_sides(commands, scene, console)
+    resume_check.check_resumable(out_dir, scene)
+    lock.record_holder()
     plan = coupled_run.RunPlan(out_dir=out_dir, scene=scene, token_file=token_file, io_timeout=io_timeout,
                                transport=transport, dem_command=commands["dem"][0],
                                fdm_command=commands["fdm"][0], resume=True)
@@ -485,4 +514,16 @@ def main(argv, repo_root):
         return e.code
     except KeyboardInterrupt:
         console.stderr_line("demfdm: interrupted before anything was launched")
+        return EXIT_RUNTIME_FAILURE
+    except OSError as e:
+        # A file of DIR that could not be written (disk full, read-only, removed under us): one line naming it.
+        code = EXIT_USAGE_ERROR if e.errno in UNWRITABLE_ERRNOS else EXIT_RUNTIME_FAILURE
+        where = f"{e.filename}: " if e.filename else ""
+        console.stderr_line(f"demfdm: error: {where}{e.strerror or e}")
+        return code
+    except Exception as e:  # noqa: BLE001 - the last resort: a message and exit 1, never a traceback
+        if os.environ.get("DEMFDM_TRACEBACK"):
+            raise
+        console.stderr_line(f"demfdm: error: internal failure ({type(e).__name__}: {e}); "
+                            "DEMFDM_TRACEBACK=1 shows where")
         return EXIT_RUNTIME_FAILURE

@@ -126,6 +126,7 @@ class CoupledRun:
         self.interrupted = False
         self._extra_logs = []
         self._scratch_files = []   # removed after the run
+        self._outputs = {}
 
     def _name(self, command):
         return os.path.basename(command[0])
@@ -136,22 +137,27 @@ class CoupledRun:
         if self.mpirun is not None:
             pids["mpirun"] = self.mpirun.pid
         if pids != self._pids_written:
-            _write_json_atomically(self.pids_path, pids)
             self._pids_written = pids
+            try:
+                _write_json_atomically(self.pids_path, pids)
+            except OSError as e:  # for people and tests only: the run goes on without it
+                self.console.note(f"warning: {self.pids_path}: {e.strerror}")
 
     def run(self):
-        """Runs both sides to the end. Returns the worst exit code (a side ended by a signal counts as 1)."""
+        """Runs both sides to the end. Returns the run's exit code: the root cause's (supervisor.root_cause; a
+        side ended by a signal counts as 1), 0 when neither failed."""
         plan = self.plan
         append = plan.resume
         if os.path.exists(self.pids_path):
             os.unlink(self.pids_path)  # an earlier run's pids must not be taken for this one's
-        logs = {label: child_output.LogFile(os.path.join(plan.out_dir, f"{label}.log"), append)
+        logs = {label: child_output.LogFile(os.path.join(plan.out_dir, f"{label}.log"), append, self.console)
                 for label in ("dem", "fdm")}
         if append:
             for log in logs.values():
                 log.line("--- demfdm resume ---")
         outputs = {"dem": child_output.SideOutput("dem", logs["dem"], self.console),
                    "fdm": child_output.SideOutput("fdm", logs["fdm"], self.console, self.progress)}
+        self._outputs = outputs
         stops = supervisor.StopRequests()
         readers = []
         socket_path = None
@@ -170,7 +176,8 @@ class CoupledRun:
                 readers += self._launch_pair(address, env, outputs)
             self._write_pids()
             self.interrupted = supervisor.supervise(self.dem, self.fdm, plan.io_timeout, stops, self.console,
-                                                    extra_process=self.mpirun, on_tick=self._write_pids)
+                                                    extra_process=self.mpirun, on_tick=self._write_pids,
+                                                    last_error=self.last_error)
         finally:
             stops.restore()
             for t in readers:
@@ -183,7 +190,16 @@ class CoupledRun:
                     os.unlink(path)
                 except OSError:
                     pass
-        return max(supervisor.exit_code_of(self.dem), supervisor.exit_code_of(self.fdm))
+        return supervisor.run_exit_code((self.dem, self.fdm), self.last_error)
+
+    def last_error(self, side):
+        """The last `error:` (or `scenario error:`) line a side printed, or None."""
+        output = self._outputs.get(side.label) if side is not None else None
+        return output.last_error_line if output is not None else None
+
+    def root_cause(self):
+        """The side whose failure the run's exit code is (supervisor.root_cause), or None."""
+        return supervisor.root_cause((self.dem, self.fdm), self.last_error)
 
     def _launch_pair(self, address, env, outputs):
         plan = self.plan
@@ -226,7 +242,7 @@ class CoupledRun:
         self.mpirun = _popen(command, env, "MPI")
         self.dem = sides.MpiRankSide("dem", self._name(plan.dem_command), self.mpirun, *files["dem"])
         self.fdm = sides.MpiRankSide("fdm", self._name(plan.fdm_command), self.mpirun, *files["fdm"])
-        mpirun_log = child_output.LogFile(os.path.join(plan.out_dir, "mpirun.log"), append)
+        mpirun_log = child_output.LogFile(os.path.join(plan.out_dir, "mpirun.log"), append, self.console)
         self._extra_logs.append(mpirun_log)
         demux = child_output.MpiOutputDemux({0: outputs["dem"], 1: outputs["fdm"]}, mpirun_log, self.console)
         readers = [child_output.start_reader(self.mpirun.stdout, demux.line, "mpirun-stdout"),

@@ -34,6 +34,9 @@ def load_scenario(path):
         raise OrchestratorError(f"scenario error: {path}: invalid TOML: {e}") from None
     except UnicodeDecodeError as e:
         raise OrchestratorError(f"scenario error: {path}: not UTF-8 text: {e}") from None
+    except RecursionError:
+        raise OrchestratorError(f"scenario error: {path}: invalid TOML: arrays or tables nested too deeply "
+                                "for a scenario") from None
 
 
 def _flatten(table, prefix=()):

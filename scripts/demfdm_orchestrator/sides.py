@@ -11,6 +11,7 @@ class ProcessSide:
         self.label, self.name, self.popen = label, name, popen
         self.note = None
         self.killed_by_us = False
+        self.failed_at = None   # monotonic time the supervisor saw it fail (supervisor.root_cause)
 
     @property
     def pid(self):
@@ -44,6 +45,7 @@ class MpiRankSide:
         self.pid_file, self.exit_file = pid_file, exit_file
         self.note = None
         self.killed_by_us = False
+        self.failed_at = None   # monotonic time the supervisor saw it fail (supervisor.root_cause)
         self._pid = None
         self._code = None
 

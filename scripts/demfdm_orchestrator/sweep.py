@@ -31,6 +31,7 @@ import tomllib
 
 from . import coupled_run, scenario_file, server_validation, toml_writer
 from .errors import EXIT_OK, EXIT_PEER_ERROR, EXIT_RUNTIME_FAILURE, EXIT_USAGE_ERROR, OrchestratorError
+from .output_lock import OutputLock
 
 PLAN_FILE = "sweep_plan.toml"
 TABLE_FILE = "sweep.csv"
@@ -284,8 +285,10 @@ def _sweep(args, repo_root, console, world):
     validate_variants(variants, commands, console.note, out_dir)
     pairs = (world[1] if world else args.np) // 2
     if rank == 0:
+        # Held until this process exits: nothing of a sweep running in DIR is touched by another.
+        lock = OutputLock(out_dir, "--out")
+        lock.record_holder()
         try:
-            os.makedirs(out_dir, exist_ok=True)
             plan = write_sweep_files(out_dir, variants, io_timeout, args.sweep)
         except OSError as e:
             raise OrchestratorError(f"--out {args.out}: cannot write the sweep's files: {e}") from None

@@ -12,7 +12,9 @@
 
 #include "demfdm/common/exit_codes.hpp"
 #include "demfdm/common/instability_error.hpp"
+#include "demfdm/common/output_dir_lock.hpp"
 #include "demfdm/common/scenario_error.hpp"
+#include "demfdm/common/text_hash.hpp"
 #include "demfdm/common/version.hpp"
 #include "demfdm/dem/gradation.hpp"
 #include "demfdm/dem/inertial_number.hpp"
@@ -83,8 +85,9 @@ CoupledDemSide::~CoupledDemSide() = default;
 
 std::uint64_t CoupledDemSide::supported_capabilities() const {
   // concurrent_exchange needs nothing of this side: it answers its requests in order (SPEC.md section 4).
-  return protocol::capability::kNodeStiffness | protocol::capability::kSnapshot | protocol::capability::kCheckpoint |
-         protocol::capability::kConcurrentExchange;
+  // Checkpoints need a directory to land in.
+  return protocol::capability::kNodeStiffness | protocol::capability::kSnapshot |
+         (out_dir_.empty() ? 0 : protocol::capability::kCheckpoint) | protocol::capability::kConcurrentExchange;
 }
 
 protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::InterfaceDefinition& d, std::uint64_t accepted) {
@@ -182,7 +185,7 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
     }
     plate_width_ = plate_nodes_.empty() ? 0.0 : plate_max - plate_min;
   }
-  make_output();
+  if (!out_dir_.empty()) make_output();  // without --out: no files (SPEC.md section 8)
   protocol::InterfaceAck ack;
   ack.particle_count = static_cast<std::uint32_t>(model_->balls().size());
   // The FDM side keeps this step for the whole run while contacts (and so the stiffness around each ball)
@@ -233,6 +236,7 @@ void CoupledDemSide::make_output() {
 }
 
 void CoupledDemSide::resume_from_checkpoint(const protocol::InterfaceDefinition& d) {
+  if (out_dir_.empty()) throw std::runtime_error("cannot resume: --resume needs --out DIR (the run's directory)");
   const auto index_path = (std::filesystem::path(out_dir_) / "checkpoint.toml").string();
   toml::table index;
   try {
@@ -243,11 +247,23 @@ void CoupledDemSide::resume_from_checkpoint(const protocol::InterfaceDefinition&
   const auto name = index["dem"].value<std::string>();
   const auto cycle = index["cycle"].value<std::int64_t>();
   if (!name || !cycle) throw std::runtime_error(fmt::format("cannot resume: '{}' names no dem checkpoint", index_path));
+  if (const auto recorded = index["scenario_hash"].value<std::string>();
+      recorded && *recorded != hash_hex(scenario_.text_hash())) {
+    throw std::runtime_error(fmt::format("cannot resume: the scenario is not the one the checkpoint was written with "
+                                         "(scenario hash {}, checkpoint's {})",
+                                         hash_hex(scenario_.text_hash()), *recorded));
+  }
   std::ifstream in(std::filesystem::path(out_dir_) / *name, std::ios::binary);
   std::uint64_t group = 0;
   in.read(reinterpret_cast<char*>(&group), sizeof(group));
   if (!in) throw std::runtime_error(fmt::format("cannot resume: cannot read '{}'", *name));
   model_ = std::make_unique<dem::Model>(dem::Model::load(in));
+  // After the model: the bytes of the launches so far (absent in checkpoints written before they were kept).
+  std::uint64_t bytes[2] = {0, 0};
+  if (in.read(reinterpret_cast<char*>(bytes), sizeof(bytes))) {
+    earlier_bytes_sent_ = bytes[0];
+    earlier_bytes_received_ = bytes[1];
+  }
   std::vector<dem::InterfaceBoundary> kinds;
   for (auto k : d.segment_boundary) kinds.push_back(static_cast<dem::InterfaceBoundary>(k));
   interface_ = std::make_unique<dem::CouplingInterface>(*model_, static_cast<std::size_t>(group), kinds);
@@ -289,7 +305,9 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
         wall_fy_ += out.fy[j];
       }
     }
-    if (model_->settings().features.energy) {
+    if (!output_) {
+      // No --out: nothing to write.
+    } else if (model_->settings().features.energy) {
       const auto& e = model_->energy_budget();
       const auto state = model_->energy_state();
       output_->append_history({static_cast<double>(cycle), model_->time(), wall_fx_, wall_fy_,
@@ -357,6 +375,7 @@ void CoupledDemSide::build_by_radius_expansion(double x0, double x1, double y0, 
 }
 
 protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::CheckpointRequest& r) {
+  if (out_dir_.empty()) return {r.cycle, false, "this dem_server was started without --out: no checkpoints"};
   // dem_checkpoint_<tag>.bin: the interface's wall group, then the model (Model::save: continues bitwise).
   try {
     const auto dir = std::filesystem::path(out_dir_);
@@ -366,6 +385,9 @@ protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::Checkpo
       const std::uint64_t group = interface_->wall_group();
       out.write(reinterpret_cast<const char*>(&group), sizeof(group));
       model_->save(out);
+      const protocol::ChannelTraffic t = channel_ ? channel_->traffic() : protocol::ChannelTraffic{};
+      const std::uint64_t bytes[2] = {earlier_bytes_sent_ + t.bytes_sent, earlier_bytes_received_ + t.bytes_received};
+      out.write(reinterpret_cast<const char*>(bytes), sizeof(bytes));
       if (!out) throw std::runtime_error("cannot write " + (dir / name).string());
     }
     std::filesystem::rename(dir / (name + ".tmp"), dir / name);
@@ -376,7 +398,9 @@ protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::Checkpo
   }
 }
 
-void CoupledDemSide::write_snapshot(const protocol::SnapshotRequest&) { output_->write_snapshot(*model_); }
+void CoupledDemSide::write_snapshot(const protocol::SnapshotRequest&) {
+  if (output_) output_->write_snapshot(*model_);
+}
 
 void CoupledDemSide::finish(protocol::ShutdownReason) {
   if (finished_ || !output_) return;
@@ -404,7 +428,8 @@ void CoupledDemSide::write_dem_summary() const {
       traffic_text());
 }
 
-// The channel's counts (whole session, headers included; per cycle: over the session's cycles), once known.
+// The channel's counts, once known: cycles and bytes of the whole run (a resumed run adds the launches before it,
+// up to its checkpoint); per cycle and the wait: this session's (headers included).
 std::string CoupledDemSide::traffic_text() const {
   if (!traffic_) return "";
   const auto& t = *traffic_;
@@ -412,8 +437,8 @@ std::string CoupledDemSide::traffic_text() const {
   return fmt::format(
       ",\n  \"cycles\": {},\n  \"bytes_sent\": {},\n  \"bytes_received\": {},\n  \"bytes_sent_per_cycle\": {},\n"
       "  \"bytes_received_per_cycle\": {},\n  \"receive_wait_time_s\": {}",
-      session_cycles_, t.bytes_sent, t.bytes_received, static_cast<double>(t.bytes_sent) / n,
-      static_cast<double>(t.bytes_received) / n, t.receive_seconds);
+      cycle_offset_ + session_cycles_, earlier_bytes_sent_ + t.bytes_sent, earlier_bytes_received_ + t.bytes_received,
+      static_cast<double>(t.bytes_sent) / n, static_cast<double>(t.bytes_received) / n, t.receive_seconds);
 }
 
 void CoupledDemSide::record_traffic(const protocol::ChannelTraffic& traffic, std::uint64_t cycles) {
@@ -427,6 +452,7 @@ int serve_coupled(const protocol::ServerOptions& options, const protocol::Transp
   std::signal(SIGINT, SIG_IGN);
   std::optional<ScenarioTable> root;
   std::optional<CoupledDemScene> scene;
+  std::optional<OutputDirLock> lock;  // held until the session's files are written
   protocol::DemHandshakePolicy policy;
   try {
     root.emplace(options.scene.empty()
@@ -434,9 +460,15 @@ int serve_coupled(const protocol::ServerOptions& options, const protocol::Transp
                      : ScenarioTable::from_file(options.scene));
     scene.emplace(read_coupled_dem_scene(*root));
     policy.token = protocol::read_token(options.token_file);
-    protocol::ensure_out_dir(options.out_dir);
+    if (!options.out_dir.empty()) {
+      protocol::ensure_out_dir(options.out_dir);
+      lock.emplace(options.out_dir, OutputDirLock::Mode::kShared);
+    }
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
+    return kExitUsageError;
+  } catch (const OutputDirInUse& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
     return kExitUsageError;
   } catch (const protocol::UsageError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -445,9 +477,11 @@ int serve_coupled(const protocol::ServerOptions& options, const protocol::Transp
   policy.software = fmt::format("dem_server ({})", code_version());
   CoupledDemSide side(*scene, *root, options.out_dir, options.resume);
   const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
+    side.attach_channel(&channel);
     const std::uint64_t cycles = protocol::serve_dem_session(channel, side, policy);
     side.record_traffic(channel.traffic(), cycles);
   }, open_transport);
+  side.attach_channel(nullptr);
   try {
     side.finish(protocol::ShutdownReason::kFailureElsewhere);
   } catch (const std::exception&) {

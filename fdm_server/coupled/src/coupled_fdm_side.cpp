@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "demfdm/common/run_metadata.hpp"
+#include "demfdm/common/text_hash.hpp"
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
 #include "demfdm/fdm/checkpoint.hpp"
@@ -29,9 +30,18 @@ using protocol::BoundaryKind;
 
 CoupledFdmSide::CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* scenario, Options options)
     : scene_(scene), options_(std::move(options)), cell_(build_clay_unit_cell(scene)) {
+  build_interface();
+  // A resume reads and checks its whole checkpoint before any file of out_dir changes: a refused resume
+  // leaves the directory as it was.
+  if (options_.resume) resume_from_checkpoint();
+  if (!options_.out_dir.empty()) open_output(scenario);  // without --out: no files (SPEC.md section 8)
+  started_ = last_progress_ = std::chrono::steady_clock::now();
+}
+
+void CoupledFdmSide::open_output(const ScenarioTable* scenario) {
+  const auto dir = std::filesystem::path(options_.out_dir);
   if (options_.resume) {
     // Keep the interrupted run's files: their history up to the checkpoint is copied into the new ones.
-    const auto dir = std::filesystem::path(options_.out_dir);
     for (const char* f : {"results", "fdm"}) {
       if (std::filesystem::exists(dir / (std::string(f) + ".h5"))) {
         std::filesystem::rename(dir / (std::string(f) + ".h5"), dir / (std::string(f) + ".before_resume.h5"));
@@ -39,21 +49,21 @@ CoupledFdmSide::CoupledFdmSide(const UnitCellScene& scene, const ScenarioTable* 
     }
   }
   results_ = std::make_unique<UnitCellResults>(options_.out_dir, scene_, scenario);
-  grid_file_ = std::make_unique<H5File>(H5File::create((std::filesystem::path(options_.out_dir) / "fdm.h5").string()));
+  grid_file_ = std::make_unique<H5File>(H5File::create((dir / "fdm.h5").string()));
   if (scenario) stamp_run_metadata(*grid_file_, *scenario, "fdm");
-  grid_output_ = std::make_unique<fdm_server::FdmGridOutput>(
-      *grid_file_, (std::filesystem::path(options_.out_dir) / "fdm.xdmf").string(), "fdm.h5", cell_.model);
+  grid_output_ = std::make_unique<fdm_server::FdmGridOutput>(*grid_file_, (dir / "fdm.xdmf").string(), "fdm.h5",
+                                                             cell_.model);
   grid_output_->snapshot(cell_.model);
-  build_interface();
-  if (options_.resume) resume_from_checkpoint();
-  started_ = last_progress_ = std::chrono::steady_clock::now();
+  // The history up to the checkpoint comes along into the new results.h5; the old file is kept beside it.
+  if (options_.resume) results_->copy_history_until(options_.out_dir, static_cast<double>(cycle_offset_));
 }
 
 CoupledFdmSide::~CoupledFdmSide() = default;
 
 std::uint64_t CoupledFdmSide::offered_capabilities() const {
   std::uint64_t c = protocol::capability::kSnapshot;
-  if (scene_.coupling.checkpoint_interval > 0) c |= protocol::capability::kCheckpoint;
+  // Checkpoints need a directory to land in.
+  if (scene_.coupling.checkpoint_interval > 0 && results_) c |= protocol::capability::kCheckpoint;
   if (scene_.coupling.use_node_stiffness) c |= protocol::capability::kNodeStiffness;
   if (scene_.coupling.mode == CouplingMode::concurrent) c |= protocol::capability::kConcurrentExchange;
   return c;
@@ -338,7 +348,7 @@ void CoupledFdmSide::record(std::uint64_t cycle) {
   r.segment_force_x = segment_fx_;
   r.segment_force_y = segment_fy_;
   last_row_ = r;
-  if (sample) results_->append(r);
+  if (sample && results_) results_->append(r);
   maybe_progress(cycle, false);
 }
 
@@ -361,8 +371,10 @@ std::optional<std::string> CoupledFdmSide::snapshot_due(std::uint64_t session_cy
   const auto& s = scene_.coupling.snapshot_settlements;
   if (next_snapshot_ >= s.size() || settlement_ + 1e-15 < s[next_snapshot_]) return std::nullopt;
   while (next_snapshot_ < s.size() && settlement_ + 1e-15 >= s[next_snapshot_]) ++next_snapshot_;
-  results_->interface_profile(snapshots_written_++, settlement_, cycle, side_x(), side_y());
-  grid_output_->snapshot(cell_.model);
+  if (results_) {
+    results_->interface_profile(snapshots_written_++, settlement_, cycle, side_x(), side_y());
+    grid_output_->snapshot(cell_.model);
+  }
   return fmt::format("settlement-{:.3f}mm", settlement_ * 1000.0);
 }
 
@@ -375,6 +387,10 @@ std::vector<double> CoupledFdmSide::side_y() const {
   std::vector<double> y;
   for (auto i : side_nodes_) y.push_back(cell_.model.nodes.y[nodes_[i].grid_node]);
   return y;
+}
+
+double CoupledFdmSide::session_wall_time() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
 }
 
 UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
@@ -393,14 +409,16 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
   s.max_bulging = bulge.max_bulging;
   s.depth_of_max_bulging = bulge.depth_of_max_bulging;
   s.bulging_depth = bulge.bulging_depth;
-  s.cycles = cycles_;
-  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  // A resumed run's summary counts the whole run: its cycles from the start, and the wall time and bytes of the
+  // launches before this one up to the checkpoint it continues (recorded in checkpoint.toml) plus this one's.
+  s.cycles = cycle_offset_ + cycles_;
+  s.wall_time = earlier_.wall_time + session_wall_time();
   s.max_unbalanced_force_ratio_loading = max_ratio_loading_;
   s.max_mean_unbalanced_force_ratio_loading = max_mean_ratio_loading_;
   s.completion = completion;
   s.coupling_mode = exchange_lag_ == 2 ? "concurrent" : "serial";
-  s.bytes_sent = traffic_.bytes_sent;
-  s.bytes_received = traffic_.bytes_received;
+  s.bytes_sent = earlier_.bytes_sent + traffic_.bytes_sent;
+  s.bytes_received = earlier_.bytes_received + traffic_.bytes_received;
   if (cycles_ > 0) {
     s.bytes_sent_per_cycle = static_cast<double>(cycle_traffic_.bytes_sent) / static_cast<double>(cycles_);
     s.bytes_received_per_cycle = static_cast<double>(cycle_traffic_.bytes_received) / static_cast<double>(cycles_);
@@ -415,11 +433,15 @@ void CoupledFdmSide::finish(protocol::ShutdownReason reason) {
   const std::string completion = reason == protocol::ShutdownReason::kComplete      ? "complete"
                                  : reason == protocol::ShutdownReason::kInterrupted ? "interrupted"
                                                                                      : "failed";
-  if (!side_nodes_.empty()) results_->interface_profile(snapshots_written_++, settlement_, cycles_, side_x(), side_y());
-  grid_output_->snapshot(cell_.model);
-  grid_file_->flush();
   written_summary_ = summarize(completion);
-  results_->write_summary(*written_summary_);
+  if (results_) {
+    if (!side_nodes_.empty()) {
+      results_->interface_profile(snapshots_written_++, settlement_, cycles_, side_x(), side_y());
+    }
+    grid_output_->snapshot(cell_.model);
+    grid_file_->flush();
+    results_->write_summary(*written_summary_);
+  }
   maybe_progress(cycles_, true);
   if (options_.progress_lines) {
     std::printf("{\"event\": \"done\", \"cycle\": %llu, \"settlement\": %.9g, \"completion\": \"%s\"}\n",
@@ -502,6 +524,7 @@ void CoupledFdmSide::on_checkpoint_ack(const protocol::CheckpointAck& ack) {
   const std::uint64_t cycle = cycle_offset_ + ack.cycle;
   const auto dir = std::filesystem::path(options_.out_dir);
   const std::string name = fmt::format("fdm_checkpoint_cycle-{:010d}.bin", cycle);
+  const protocol::ChannelTraffic traffic = channel_ ? channel_->traffic() : traffic_;
   {
     std::ofstream out(dir / (name + ".tmp"), std::ios::binary);
     fdm::write_checkpoint(cell_.model, out);
@@ -516,7 +539,14 @@ void CoupledFdmSide::on_checkpoint_ack(const protocol::CheckpointAck& ack) {
     index << "# The last complete checkpoint pair of this run (scripts/demfdm resume DIR continues from it).\n"
           << "cycle = " << cycle << "\n"
           << "fdm = \"" << name << "\"\n"
-          << "dem = \"" << std::filesystem::path(ack.text).filename().string() << "\"\n";
+          << "dem = \"" << std::filesystem::path(ack.text).filename().string() << "\"\n"
+          << "# The scenario it continues (FNV-1a 64 of the scenario text): a resume with another one is refused.\n"
+          << "scenario_hash = \"" << hash_hex(scene_.text_hash) << "\"\n"
+          << "# The run so far, over all its launches (the summary of a resumed run adds its own).\n"
+          << fmt::format("wall_time_s = {}\nbytes_sent = {}\nbytes_received = {}\n",
+                         earlier_.wall_time + session_wall_time(), earlier_.bytes_sent + traffic.bytes_sent,
+                         earlier_.bytes_received + traffic.bytes_received);
+    if (!index) throw std::runtime_error("cannot write " + checkpoint_index_path(options_.out_dir) + ".tmp");
   }
   std::filesystem::rename(checkpoint_index_path(options_.out_dir) + ".tmp", checkpoint_index_path(options_.out_dir));
   // Keep the last two pairs (the previous one in case the newest turns out unreadable).
@@ -653,6 +683,7 @@ void CoupledFdmSide::load_state(std::istream& i) {
 }
 
 void CoupledFdmSide::resume_from_checkpoint() {
+  if (options_.out_dir.empty()) throw protocol::UsageError("--resume needs --out DIR (the run's directory)");
   const auto index_path = checkpoint_index_path(options_.out_dir);
   toml::table index;
   try {
@@ -662,12 +693,23 @@ void CoupledFdmSide::resume_from_checkpoint() {
   }
   const auto fdm_name = index["fdm"].value<std::string>();
   if (!fdm_name) throw protocol::UsageError(fmt::format("cannot resume: '{}' names no fdm checkpoint", index_path));
+  if (const auto recorded = index["scenario_hash"].value<std::string>();
+      recorded && *recorded != hash_hex(scene_.text_hash)) {
+    throw protocol::UsageError(fmt::format("cannot resume: {} is not the scenario the checkpoint was written with "
+                                           "(scenario hash {}, checkpoint's {})",
+                                           scene_.source, hash_hex(scene_.text_hash), *recorded));
+  }
+  earlier_.wall_time = index["wall_time_s"].value_or(0.0);
+  earlier_.bytes_sent = static_cast<std::uint64_t>(index["bytes_sent"].value_or(std::int64_t{0}));
+  earlier_.bytes_received = static_cast<std::uint64_t>(index["bytes_received"].value_or(std::int64_t{0}));
   std::ifstream in(std::filesystem::path(options_.out_dir) / *fdm_name, std::ios::binary);
   if (!in) throw protocol::UsageError(fmt::format("cannot resume: cannot open '{}'", *fdm_name));
-  cell_.model = fdm::read_checkpoint(in);
-  load_state(in);
-  // The history up to the checkpoint comes along into the new results.h5; the old file is kept beside it.
-  results_->copy_history_until(options_.out_dir, static_cast<double>(cycle_offset_));
+  try {
+    cell_.model = fdm::read_checkpoint(in);
+    load_state(in);
+  } catch (const std::exception& e) {
+    throw protocol::UsageError(fmt::format("cannot resume: '{}' is unreadable: {}", *fdm_name, e.what()));
+  }
 }
 
 }  // namespace demfdm::fdm_coupled

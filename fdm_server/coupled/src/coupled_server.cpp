@@ -7,6 +7,7 @@
 
 #include "demfdm/common/exit_codes.hpp"
 #include "demfdm/common/instability_error.hpp"
+#include "demfdm/common/output_dir_lock.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/common/version.hpp"
@@ -31,6 +32,7 @@ CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
   // Read and check everything that can be wrong before connecting: a bad scene is exit 2, not a peer error.
   std::optional<ScenarioTable> root;
   std::optional<UnitCellScene> scene;
+  std::optional<OutputDirLock> lock;  // held until the session's files are written
   protocol::FdmSessionOptions session;
   try {
     root.emplace(load_scene(options.scene));
@@ -39,9 +41,15 @@ CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
       throw root->error("cell.column_length", "= 0: a coupled run needs a column (run the untreated cell with `fdm_server run`)");
     }
     session.token = protocol::read_token(options.token_file);
-    protocol::ensure_out_dir(options.out_dir);
+    if (!options.out_dir.empty()) {
+      protocol::ensure_out_dir(options.out_dir);
+      lock.emplace(options.out_dir, OutputDirLock::Mode::kShared);
+    }
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
+    return {kExitUsageError, std::nullopt};
+  } catch (const OutputDirInUse& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
     return {kExitUsageError, std::nullopt};
   } catch (const protocol::UsageError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -61,8 +69,10 @@ CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
     return {kExitRuntimeFailure, std::nullopt};
   }
   const int code = protocol::run_server_session(options, [&](protocol::Channel& channel) {
+    side->attach_channel(&channel);
     protocol::drive_fdm_session(channel, *side, session);
   }, open_transport);
+  side->attach_channel(nullptr);
   if (code != kExitSuccess) {
     // Keep what was computed: the history is flushed, and the summary says how the run ended.
     try {
@@ -105,6 +115,7 @@ int run_untreated_cell(const std::string& path, const std::string& out_dir, doub
     scene.cell.area_ratio = 0.0;
     scene.grid.column_half_width = 0.0;
     protocol::ensure_out_dir(out_dir);
+    const OutputDirLock lock(out_dir, OutputDirLock::Mode::kExclusive);
     install_stop_signal_handlers();
     CoupledFdmSide side(scene, &root, CoupledFdmSide::Options{out_dir, !quiet});
     side.run_alone(time_step);
@@ -112,6 +123,9 @@ int run_untreated_cell(const std::string& path, const std::string& out_dir, doub
     std::fprintf(stderr, "%s\n", e.what());
     return kExitUsageError;
   } catch (const protocol::UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitUsageError;
+  } catch (const OutputDirInUse& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitUsageError;
   } catch (const std::exception& e) {

@@ -14,14 +14,14 @@ namespace demfdm::protocol {
 
 // The command line every server and mock shares (SPEC.md section 8; fixed because other tools rely on it):
 //   --listen ADDR | --connect ADDR, --token-file PATH, --io-timeout SECONDS (default 30), --scene FILE,
-//   --out DIR (where a server writes its own output in a coupled run; default: current directory).
+//   --out DIR (where a server writes its own output in a coupled run; without it, it writes no files).
 struct ServerOptions {
   std::string listen;
   std::string connect;
   std::string token_file;
   double io_timeout_seconds = 30.0;
   std::string scene;
-  std::string out_dir = ".";
+  std::string out_dir;  // empty: no output files (a conformance run, SPEC.md section 8)
   bool resume = false;  // continue from the last checkpoint in out_dir (the orchestrator's `resume`)
 
   std::chrono::milliseconds io_timeout() const {

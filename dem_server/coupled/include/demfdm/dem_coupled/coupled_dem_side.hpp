@@ -44,6 +44,7 @@ const char* default_coupled_dem_scene_text();
 // force of the balls on each wall segment and its moment about the segment midpoint.
 class CoupledDemSide final : public protocol::DemSessionHandler {
  public:
+  // An empty `out_dir` writes no files (a server started without --out) and offers no checkpoints.
   // With `resume`, define_interface() restores the model from the checkpoint named by out_dir/checkpoint.toml
   // (written by the FDM side once both checkpoints of a pair exist) instead of building the column.
   CoupledDemSide(const CoupledDemScene& scene, const ScenarioTable& scenario, std::string out_dir, bool resume = false);
@@ -58,6 +59,8 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   // After an orderly session: what the channel carried over `cycles` cycles, added to dem_summary.json
   // (finish() writes it before the last frame, SHUTDOWN_ACK, has gone out).
   void record_traffic(const protocol::ChannelTraffic& traffic, std::uint64_t cycles);
+  // The session's channel, for its byte counts at a checkpoint (a resumed run's summary counts the whole run).
+  void attach_channel(const protocol::Channel* channel) { channel_ = channel; }
 
  private:
   void make_output();
@@ -88,6 +91,9 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   bool finished_ = false;
   bool resume_ = false;
   std::uint64_t cycle_offset_ = 0;  // cycles before this session (a resumed run)
+  const protocol::Channel* channel_ = nullptr;
+  // Bytes the channel carried in the launches before this one, up to the checkpoint it resumes.
+  std::uint64_t earlier_bytes_sent_ = 0, earlier_bytes_received_ = 0;
 };
 
 // dem_server without a subcommand: serves the DEM side of a coupled run. Returns the exit code.

@@ -36,7 +36,7 @@ namespace demfdm::fdm_coupled {
 class CoupledFdmSide final : public protocol::FdmSessionHandler {
  public:
   struct Options {
-    std::string out_dir = ".";
+    std::string out_dir;  // empty: write no files (a server started without --out)
     bool progress_lines = true;  // JSON progress lines on stdout (read by scripts/demfdm)
     bool resume = false;         // continue from the checkpoint named by out_dir/checkpoint.toml
   };
@@ -66,6 +66,9 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   // Runs the cell without a DEM side (untreated clay, or a column-less check): same loop, no loads.
   void run_alone(double time_step);
 
+  // The channel of the session, for its byte counts at a checkpoint (none: the counts of the last on_traffic).
+  void attach_channel(const protocol::Channel* channel) { channel_ = channel; }
+
   double settlement() const { return settlement_; }
   // What finish() wrote to summary.json; none before.
   const std::optional<UnitCellSummary>& written_summary() const { return written_summary_; }
@@ -75,6 +78,8 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   void save_state(std::ostream& out) const;
   void load_state(std::istream& in);
   void resume_from_checkpoint();
+  void open_output(const ScenarioTable* scenario);
+  double session_wall_time() const;
   struct ProtocolNode {
     std::int32_t grid_node = -1;  // -1: a virtual node (plate, rigid base) moved by the FDM side itself
     double x = 0.0, y = 0.0;      // position of a virtual node
@@ -130,6 +135,12 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   };
   ClayPart clay_rows_[2];
   protocol::ChannelTraffic traffic_, cycle_traffic_;
+  const protocol::Channel* channel_ = nullptr;
+  // The launches before this one, up to the checkpoint it resumes (checkpoint.toml); zero for a fresh run.
+  struct EarlierLaunches {
+    double wall_time = 0.0;
+    std::uint64_t bytes_sent = 0, bytes_received = 0;
+  } earlier_;
   protocol::DemSummary dem_summary_;
   double column_load_ = 0.0;
   double segment_fx_ = 0.0, segment_fy_ = 0.0, applied_fx_ = 0.0, applied_fy_ = 0.0;
