@@ -29,11 +29,28 @@ herr_t collect_innermost(unsigned n, const H5E_error2_t* error, void* client_dat
 
 }  // namespace
 
+// HDF5's POSIX driver reports a failed system call in one long description, "file write failed: time = <ctime(),
+// which ends in a newline>, filename = '...', file descriptor = 3, errno = 28, error message = 'No space left on
+// device', buf = ..., total write size = ...": keep what failed and the system's message, on one line.
+std::string system_error_in(const std::string& desc) {
+  const std::string marker = "error message = '";
+  const auto start = desc.find(marker);
+  if (start == std::string::npos) return desc;
+  const auto end = desc.find('\'', start + marker.size());
+  const std::string system = desc.substr(start + marker.size(), end == std::string::npos ? end : end - start - marker.size());
+  const auto colon = desc.find(':');
+  return (colon == std::string::npos ? std::string() : desc.substr(0, colon) + ": ") + system;
+}
+
 std::string innermost_error_message() {
   std::string message;
   // Upward: the first entry is where the error was raised, the most specific message.
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_innermost, &message);
   H5Eclear2(H5E_DEFAULT);
+  message = system_error_in(message);
+  for (auto& c : message) {
+    if (c == '\n' || c == '\r') c = ' ';  // one `error:` line per failure
+  }
   return message;
 }
 
@@ -69,6 +86,10 @@ using h5_detail::Handle;
 void silence_hdf5_error_printing() {
   static std::once_flag once;
   std::call_once(once, [] {
+    // No library shutdown at exit: after a failed H5Fclose (a flush that hit a full disk) HDF5 keeps the file's
+    // id half torn down, and H5close's atexit handler then crashes in H5F__close_cb closing it again. Every file
+    // we open is closed (and so flushed) by its owner before exit; only such a broken one is left.
+    H5dont_atexit();
     H5open();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   });
@@ -222,7 +243,7 @@ void H5File::close() {
 
 void H5File::flush() {
   if (file_id_ < 0) throw H5Error(fmt::format("HDF5 error: file '{}' is closed", path_));
-  check_status(H5Fflush(file_id_, H5F_SCOPE_GLOBAL), "cannot flush file", path_);
+  check_status(H5Fflush(file_id_, H5F_SCOPE_GLOBAL), "cannot flush", path_);
 }
 
 bool H5File::exists(std::string_view object_path) const {

@@ -50,6 +50,8 @@ UnitCellResults::UnitCellResults(const std::string& out_dir, const UnitCellScene
   file_.set_string_attribute("/history", "units",
                              "cycle -, time s, settlement m, stress_* Pa (compression positive), load_* N over the "
                              "thickness, forces N");
+  // On disk at once: a run that fails before its first history flush (a full disk) still leaves a readable file.
+  file_.flush();
 }
 
 void UnitCellResults::append(const UnitCellHistoryRow& r) {
