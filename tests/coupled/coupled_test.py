@@ -6,7 +6,7 @@ Checked: action = reaction every cycle (the loads the FDM side received are the 
 bit for bit, and the nodal forces it applied add up to them to round-off); the load-settlement curve rises;
 the stress concentration ratio exceeds 1; the column bulges most in its upper half; TCP, Unix sockets and MPI
 give the same history bit for bit; the mock DEM side can replace the real one; killing either server mid-run
-leaves the other exiting 3 and results.h5 readable; bad scenarios exit 2 naming the key.
+leaves the other exiting 3, the run exiting 1 (the killed side's) and results.h5 readable; bad scenarios exit 2 naming the key.
 
 Environment: DEMFDM_SOURCE_DIR (repository), DEMFDM_BIN_DIR (build/bin), DEMFDM_WORK_DIR (scratch).
 """
@@ -358,7 +358,9 @@ class KilledServer(unittest.TestCase):
         time.sleep(4.0)
         os.kill(victim, signal.SIGKILL)
         _, err = p.communicate(timeout=60)
-        self.assertEqual(p.returncode, 3, err[-3000:])
+        # The killed side is the root cause: its code (a signal counts as 1), not the survivor's exit 3.
+        self.assertEqual(p.returncode, 1, err[-3000:])
+        self.assertIn(f"first failure: the {side.upper()} side", err)
         return out, err
 
     def test_kill_dem_server(self):

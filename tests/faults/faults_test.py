@@ -1,0 +1,341 @@
+#!/usr/bin/python3
+"""Fault injection: the failures of issue 13 ("Why" 1-5, 7, 9), each reproduced against dem_server and
+fdm_server launched by scripts/demfdm on the small cell (tests/coupled/small_cell.toml), asserting the fixed
+behaviour: a second run on a busy directory is refused and touches nothing; a resume that cannot continue
+changes nothing; a resumed run's summaries count the whole run; a full disk is exit 1 with one `error:` line and
+a readable results.h5, no signal; the orchestrator never ends in a traceback; the side that failed first sets
+the exit code at once; a server without --out writes nothing.
+
+Environment: DEMFDM_SOURCE_DIR (repository), DEMFDM_BIN_DIR (build/bin), DEMFDM_WORK_DIR (scratch).
+"""
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import h5py
+
+SOURCE = os.environ["DEMFDM_SOURCE_DIR"]
+BIN = os.environ["DEMFDM_BIN_DIR"]
+WORK = os.environ.get("DEMFDM_WORK_DIR", os.getcwd())
+DEMFDM = [sys.executable, os.path.join(SOURCE, "scripts", "demfdm")]
+SCENE = os.path.join(SOURCE, "tests", "coupled", "small_cell.toml")
+
+
+def fresh(name):
+    path = os.path.join(WORK, name)
+    if os.path.ismount(path):
+        subprocess.run(["umount", path], check=False)
+    shutil.rmtree(path, ignore_errors=True)
+    return path
+
+
+def demfdm(*args, timeout=120):
+    return subprocess.run(DEMFDM + list(args), stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def run_cell(out, scene=SCENE, *extra, timeout=120):
+    return demfdm("run", scene, "--out", out, "--no-plots", "--no-untreated", "--bin-dir", BIN,
+                  "--io-timeout", "10", *extra, timeout=timeout)
+
+
+def scene_variant(name, old, new):
+    with open(SCENE) as f:
+        text = f.read()
+    assert old in text, old
+    path = os.path.join(WORK, name)
+    with open(path, "w") as f:
+        f.write(text.replace(old, new, 1))
+    return path
+
+
+def checkpointed_scene():
+    return scene_variant("faults_checkpointed_cell.toml", "[coupling]\nhistory_interval = 1",
+                         "[coupling]\nhistory_interval = 1\ncheckpoint_interval = 1500")
+
+
+def tree_hashes(path):
+    """{relative path: sha256} of every file under path (the lock file included)."""
+    out = {}
+    for root, _dirs, files in os.walk(path):
+        for name in files:
+            full = os.path.join(root, name)
+            with open(full, "rb") as f:
+                out[os.path.relpath(full, path)] = hashlib.sha256(f.read()).hexdigest()
+    return out
+
+
+def history_rows(path):
+    with h5py.File(path, "r") as f:
+        return len(f["history/cycle"])
+
+
+def mount_tmpfs(path, options):
+    """Mounts a tmpfs at path; False when this environment does not allow it (not root, no CAP_SYS_ADMIN)."""
+    os.makedirs(path, exist_ok=True)
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", path], capture_output=True)
+    return done.returncode == 0
+
+
+def assert_no_traceback(test, p):
+    test.assertNotIn("Traceback", p.stderr)
+    test.assertNotIn("Traceback", p.stdout)
+
+
+class TwoRunsOneDirectory(unittest.TestCase):
+    """Why 1: a second run on the same --out truncated the first one's results.h5 and overwrote its files."""
+
+    def test_second_run_and_stray_server_are_refused(self):
+        out = fresh("faults_busy")
+        first = subprocess.Popen(DEMFDM + ["run", SCENE, "--out", out, "--no-plots", "--no-untreated", "--bin-dir",
+                                           BIN, "--io-timeout", "10"],
+                                 stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.time() + 60
+        pids = None
+        while time.time() < deadline and not (pids and pids.get("fdm")):
+            time.sleep(0.2)
+            try:
+                with open(os.path.join(out, "pids.json")) as f:
+                    pids = json.load(f)
+            except (OSError, ValueError):
+                pass
+        self.assertTrue(pids and pids.get("fdm"), "the first run did not start")
+        stable = ("scenario.toml", "session.token", "run.json", "pids.json", ".lock")
+        before = {k: v for k, v in tree_hashes(out).items() if k in stable}
+        second = run_cell(out)
+        self.assertEqual(second.returncode, 2, second.stderr)
+        self.assertIn(f"pid {first.pid}", second.stderr)
+        resume = demfdm("resume", out)
+        self.assertEqual(resume.returncode, 2, resume.stderr)
+        self.assertIn(f"pid {first.pid}", resume.stderr)
+        # A server started by hand on the same directory is refused too.
+        stray = subprocess.run([os.path.join(BIN, "fdm_server"), "--connect", "tcp://127.0.0.1:9", "--scene", SCENE,
+                                "--out", out, "--io-timeout", "1"], capture_output=True, text=True, timeout=60)
+        self.assertEqual(stray.returncode, 2, stray.stderr)
+        self.assertIn("in use", stray.stderr)
+        after = {k: v for k, v in tree_hashes(out).items() if k in stable}
+        self.assertEqual(before, after)
+        _, err = first.communicate(timeout=120)
+        self.assertEqual(first.returncode, 0, err[-3000:])
+        self.assertGreater(history_rows(os.path.join(out, "results.h5")), 0)
+        # Once the holder has ended, the directory is free again (no stale lock).
+        again = run_cell(out)
+        self.assertEqual(again.returncode, 0, again.stderr[-3000:])
+
+
+class ResumeRefusedUntouched(unittest.TestCase):
+    """Why 2: a resume without a checkpoint renamed results.h5 aside and created an empty one; a second one
+    lost the history. Now: no checkpoint, an unreadable one, or another scenario is exit 2, DIR as it was."""
+
+    def check_refused(self, out, phrase):
+        before = tree_hashes(out)
+        for _ in range(2):  # twice: the second must not undo the first
+            p = demfdm("resume", out)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(phrase, p.stderr)
+            assert_no_traceback(self, p)
+        self.assertEqual(tree_hashes(out), before)
+
+    def test_no_checkpoint(self):
+        out = fresh("faults_resume_none")
+        self.assertEqual(run_cell(out).returncode, 0)
+        self.check_refused(out, "no checkpoint")
+
+    def test_unreadable_checkpoint_and_other_scenario(self):
+        out = fresh("faults_resume_bad")
+        p = run_cell(out, checkpointed_scene())
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        with open(os.path.join(out, "checkpoint.toml")) as f:
+            index = f.read()
+        self.assertIn("scenario_hash", index)
+        # Another scenario than the checkpoint's.
+        with open(os.path.join(out, "scenario.toml"), "a") as f:
+            f.write("# edited after the run\n")
+        self.check_refused(out, "not the scenario the checkpoint")
+        shutil.copyfile(checkpointed_scene(), os.path.join(out, "scenario.toml"))
+        # A checkpoint file that is not one.
+        name = next(line.split('"')[1] for line in index.splitlines() if line.startswith("fdm ="))
+        with open(os.path.join(out, name), "r+b") as f:
+            f.write(b"garbage!" * 4)
+        self.check_refused(out, "not a checkpoint")
+        # An index that is not TOML.
+        with open(os.path.join(out, "checkpoint.toml"), "w") as f:
+            f.write("cycle = [\n")
+        self.check_refused(out, "unreadable")
+
+
+class ResumedSummaries(unittest.TestCase):
+    """Why 3: after a resume, summary.json and dem_summary.json counted the resumed part only."""
+
+    def test_summaries_count_the_whole_run(self):
+        a = fresh("faults_summary_a")
+        p = run_cell(a, checkpointed_scene())
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        b = fresh("faults_summary_b")
+        shutil.copytree(a, b)
+        names = sorted(n for n in os.listdir(b) if n.startswith("fdm_checkpoint_"))
+        earlier = names[0]
+        cycle = int(earlier.split("-")[1].split(".")[0])
+        with open(os.path.join(b, "checkpoint.toml")) as f:
+            kept = [line for line in f if line.startswith(("scenario_hash", "wall_time_s", "bytes_"))]
+        # The index as it stood at the earlier checkpoint: rewind to it (its totals are the run's up to there).
+        with open(os.path.join(b, "checkpoint.toml"), "w") as f:
+            f.write(f'cycle = {cycle}\nfdm = "{earlier}"\ndem = "dem_checkpoint_cycle-{cycle:010d}.bin"\n')
+            f.write("".join(line for line in kept if line.startswith("scenario_hash")))
+            f.write("wall_time_s = 0.5\nbytes_sent = 1000000\nbytes_received = 2000000\n")
+        r = demfdm("resume", b, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr[-3000:])
+        with open(os.path.join(a, "summary.json")) as f:
+            whole = json.load(f)
+        with open(os.path.join(b, "summary.json")) as f:
+            resumed = json.load(f)
+        self.assertEqual(resumed["cycles"], whole["cycles"])  # counted from the start of the run
+        self.assertGreater(resumed["cycles"], cycle)
+        self.assertGreaterEqual(resumed["wall_time_s"], 0.5)
+        self.assertGreater(resumed["bytes_sent"], 1000000)
+        self.assertGreater(resumed["bytes_received"], 2000000)
+        with open(os.path.join(b, "dem_summary.json")) as f:
+            dem = json.load(f)
+        with open(os.path.join(a, "dem_summary.json")) as f:
+            dem_whole = json.load(f)
+        self.assertEqual(dem["cycles"], dem_whole["cycles"])
+        # The DEM side's bytes up to the checkpoint come from its checkpoint file: the whole run's, within the
+        # handshake the resumed session repeats.
+        self.assertGreater(dem["bytes_sent"], 0.9 * dem_whole["bytes_sent"])
+
+
+class DiskFull(unittest.TestCase):
+    """Why 4: on a full disk both servers segfaulted in HDF5's exit handler, the orchestrator died with a
+    traceback, results.h5 could be unreadable, HDF5's message spanned two lines."""
+
+    def check_full_disk(self, size):
+        mount = fresh(f"faults_full_{size}")
+        if not mount_tmpfs(mount, f"size={size}"):
+            self.skipTest("cannot mount a tmpfs here (needs root)")
+        try:
+            out = os.path.join(mount, "o")
+            p = run_cell(out)
+            self.assertEqual(p.returncode, 1, p.stderr[-3000:])
+            assert_no_traceback(self, p)
+            self.assertNotIn("SIG", p.stderr)  # no side ended by a signal
+            errors = [line for line in p.stderr.splitlines() if line.startswith(("[dem] error:", "[fdm] error:"))]
+            own = [line for line in errors if "peer reported" not in line]
+            self.assertEqual(len(own), 1, errors)
+            self.assertIn("No space left on device", own[0])
+            self.assertTrue(".h5'" in own[0], own[0])  # names the file
+            self.assertIn("first failure:", p.stderr)
+            history_rows(os.path.join(out, "results.h5"))  # readable (up to its last flush)
+            history_rows(os.path.join(out, "dem.h5"))
+        finally:
+            subprocess.run(["umount", mount], check=False)
+
+    def test_tiny_disk(self):
+        self.check_full_disk("150k")
+
+    def test_disk_full_during_the_run(self):
+        self.check_full_disk("800k")
+
+    def test_results_file_that_cannot_be_created(self):
+        out = fresh("faults_uncreatable")
+        os.makedirs(os.path.join(out, "results.h5"))  # a directory where the file must go
+        p = run_cell(out)
+        self.assertEqual(p.returncode, 1, p.stderr[-3000:])
+        assert_no_traceback(self, p)
+        self.assertIn("results.h5", p.stderr)
+        self.assertIn("first failure: the FDM side", p.stderr)
+
+
+class NoTraceback(unittest.TestCase):
+    """Why 5: tracebacks with exit 1 where the servers give exit 2."""
+
+    def test_toml_nested_3000_deep(self):
+        path = os.path.join(WORK, "faults_deep.toml")
+        with open(path, "w") as f:
+            f.write("a = " + "[" * 3000 + "]" * 3000 + "\n")
+        for args in (["validate", path], ["run", path, "--out", fresh("faults_deep")]):
+            p = demfdm(*args, "--bin-dir", BIN)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            assert_no_traceback(self, p)
+            self.assertIn("nested too deeply", p.stderr)
+
+    def test_read_only_out(self):
+        mount = fresh("faults_read_only")
+        if not mount_tmpfs(mount, "ro,size=64k"):
+            self.skipTest("cannot mount a tmpfs here (needs root)")
+        try:
+            for out in (mount, os.path.join(mount, "sub")):
+                p = run_cell(out)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                assert_no_traceback(self, p)
+                self.assertIn("Read-only file system", p.stderr)
+        finally:
+            subprocess.run(["umount", mount], check=False)
+
+
+class RootCauseFirst(unittest.TestCase):
+    """Why 7: an FDM side failing at once became exit 3 after the DEM side waited out its io-timeout."""
+
+    def test_fdm_side_failing_at_once(self):
+        out = fresh("faults_root_cause")
+        failing = "/bin/sh -c 'echo \"error: injected failure\" >&2; exit 2' fdm"
+        start = time.monotonic()
+        p = demfdm("run", SCENE, "--out", out, "--no-plots", "--no-untreated", "--bin-dir", BIN,
+                   "--io-timeout", "30", "--fdm-cmd", failing)
+        elapsed = time.monotonic() - start
+        self.assertEqual(p.returncode, 2, p.stderr[-3000:])
+        self.assertLess(elapsed, 20.0)  # not after the DEM side's 30 s io-timeout
+        self.assertIn("first failure: the FDM side", p.stderr)
+        self.assertIn("error: injected failure", p.stderr.split("first failure:")[1])
+
+    def test_killed_side_is_the_root_cause(self):
+        scene = scene_variant("faults_slow_cell.toml", "footing_velocity = 0.3", "footing_velocity = 0.003")
+        out = fresh("faults_killed")
+        p = subprocess.Popen(DEMFDM + ["run", scene, "--out", out, "--no-plots", "--no-untreated", "--bin-dir", BIN,
+                                       "--io-timeout", "30"],
+                             stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        victim, deadline = None, time.time() + 60
+        while victim is None and time.time() < deadline:
+            time.sleep(0.2)
+            try:
+                with open(os.path.join(out, "pids.json")) as f:
+                    victim = json.load(f).get("fdm")
+            except (OSError, ValueError):
+                pass
+        self.assertIsNotNone(victim)
+        time.sleep(3.0)
+        os.kill(victim, 9)
+        killed_at = time.monotonic()
+        _, err = p.communicate(timeout=60)
+        self.assertLess(time.monotonic() - killed_at, 15.0)
+        self.assertEqual(p.returncode, 1, err[-3000:])  # a side ended by a signal counts as 1
+        self.assertIn("first failure: the FDM side (fdm_server), killed by SIGKILL", err)
+
+
+class NoOutWritesNothing(unittest.TestCase):
+    """Why 9: a server started without --out wrote summary.json, dem_summary.json, dem.xmf and fdm.xdmf into the
+    working directory."""
+
+    def test_pair_without_out(self):
+        with tempfile.TemporaryDirectory(dir=WORK) as cwd:
+            address = f"unix://{os.path.join(cwd, 's.sock')}"
+            dem = subprocess.Popen([os.path.join(BIN, "dem_server"), "--listen", address, "--scene", SCENE,
+                                    "--io-timeout", "20"], cwd=cwd, stdout=subprocess.DEVNULL,
+                                   stderr=subprocess.PIPE, text=True)
+            fdm = subprocess.run([os.path.join(BIN, "fdm_server"), "--connect", address, "--scene", SCENE,
+                                  "--io-timeout", "20"], cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                 text=True, timeout=120)
+            _, dem_err = dem.communicate(timeout=60)
+            self.assertEqual(fdm.returncode, 0, fdm.stderr[-2000:])
+            self.assertEqual(dem.returncode, 0, dem_err[-2000:])
+            left = [n for n in os.listdir(cwd) if n != "s.sock"]
+            self.assertEqual(left, [])
+
+
+if __name__ == "__main__":
+    unittest.main()
