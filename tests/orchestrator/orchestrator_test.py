@@ -292,7 +292,8 @@ class MockRunTest(ScratchTestCase):
 
 
 class PeerLossTest(ScratchTestCase):
-    """A side that dies mid-run: the other notices within its io-timeout (exit 3), and so does the orchestrator."""
+    """A side that dies mid-run: the other notices (exit 3) or is ended by the orchestrator 2 s later; the run's
+    exit code is the dead side's (a signal counts as 1), which is named as the first failure."""
 
     IO_TIMEOUT = 3.0
 
@@ -311,14 +312,15 @@ class PeerLossTest(ScratchTestCase):
         finally:
             if run.poll() is None:
                 run.kill()
-        self.assertEqual(run.returncode, 3, stderr)
+        self.assertEqual(run.returncode, 1, stderr)
         survivor = "FDM side (mock_fdm)" if victim == "dem" else "DEM side (mock_dem)"
-        self.assertIn(f"{survivor}: exit 3 (protocol or peer error)", stderr)
-        self.assertIn("killed by SIGKILL", stderr)
+        self.assertTrue(f"{survivor}: exit 3 (protocol or peer error)" in stderr or "stopped by demfdm" in stderr,
+                        stderr)
+        self.assertIn(f"first failure: the {victim.upper()} side (mock_{victim}), killed by SIGKILL", stderr)
         self.assertLess(elapsed, self.IO_TIMEOUT + 10.0)
         with open(os.path.join(self.out, "run.json"), encoding="utf-8") as f:
             result = json.load(f)["last_result"]
-        self.assertEqual((result["exit_code"], result[f"{victim}_exit"]), (3, -signal.SIGKILL))
+        self.assertEqual((result["exit_code"], result[f"{victim}_exit"]), (1, -signal.SIGKILL))
 
     def test_dem_killed_fdm_exits_3(self):
         self.kill_side_mid_run("dem")
@@ -331,7 +333,9 @@ class PeerLossTest(ScratchTestCase):
 
 
 class HungPeerTest(ScratchTestCase):
-    def test_side_outliving_its_peer_is_stopped_and_counted_as_failure(self):
+    def test_side_outliving_its_failed_peer_is_stopped_at_once(self):
+        # It would wait for its peer forever (--ignore-lost-peer): the orchestrator ends it 2 s after the peer
+        # failed, not after io-timeout + 10 s.
         io_timeout = 0.5
         run = self.start("run", TINY, "--out", self.out, "--io-timeout", f"{io_timeout:g}",
                          "--dem-cmd", f"{FAKE} --role dem",
@@ -347,10 +351,10 @@ class HungPeerTest(ScratchTestCase):
             if run.poll() is None:
                 run.kill()
         self.assertEqual(run.returncode, 1, stderr)
-        self.assertIn("still runs 10.5 s after its peer exited", stderr)
+        self.assertIn("the DEM side failed first (killed by SIGKILL)", stderr)
         self.assertIn("stopped by demfdm", stderr)
-        self.assertGreater(elapsed, io_timeout + 10.0)
-        self.assertLess(elapsed, io_timeout + 10.0 + 10.0)
+        self.assertGreater(elapsed, 2.0)
+        self.assertLess(elapsed, 2.0 + 8.0)
 
 
 class InterruptTest(ScratchTestCase):
@@ -602,6 +606,13 @@ class ResumeTest(ScratchTestCase):
             token = f.read()
         with open(os.path.join(self.out, "scenario.toml"), encoding="utf-8") as f:
             scene = f.read()
+        # The fake sides write no checkpoints: a pair that passes the orchestrator's checks (resume_check.py).
+        with open(os.path.join(self.out, "checkpoint.toml"), "w", encoding="utf-8") as f:
+            f.write('cycle = 10\nfdm = "fdm_checkpoint.bin"\ndem = "dem_checkpoint.bin"\n')
+        with open(os.path.join(self.out, "fdm_checkpoint.bin"), "wb") as f:
+            f.write(b"demfdm-fdm-ckpt\0")
+        with open(os.path.join(self.out, "dem_checkpoint.bin"), "wb") as f:
+            f.write(bytes(8) + b"DEMCKPT2")
         again = self.demfdm("resume", self.out, "--no-plots")
         self.assertEqual(again.returncode, 0, again.stderr)
         with open(token_path, encoding="utf-8") as f:
