@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""Fault injection: the failures of issue 13 ("Why" 1-5, 7, 9), each reproduced against dem_server and
+"""Fault injection: the failures of issue 13 ("Why" 1-7, 9), each reproduced against dem_server and
 fdm_server launched by scripts/demfdm on the small cell (tests/coupled/small_cell.toml), asserting the fixed
 behaviour: a second run on a busy directory is refused and touches nothing; a resume that cannot continue
 changes nothing; a resumed run's summaries count the whole run; a full disk is exit 1 with one `error:` line and
-a readable results.h5, no signal; the orchestrator never ends in a traceback; the side that failed first sets
+a readable results.h5, no signal; the orchestrator never ends in a traceback; validate refuses what the run
+would fail on, naming the key; the side that failed first sets
 the exit code at once; a server without --out writes nothing.
 
 Environment: DEMFDM_SOURCE_DIR (repository), DEMFDM_BIN_DIR (build/bin), DEMFDM_WORK_DIR (scratch).
@@ -315,6 +316,40 @@ class RootCauseFirst(unittest.TestCase):
         self.assertLess(time.monotonic() - killed_at, 15.0)
         self.assertEqual(p.returncode, 1, err[-3000:])  # a side ended by a signal counts as 1
         self.assertIn("first failure: the FDM side (fdm_server), killed by SIGKILL", err)
+
+
+class ValidationMatchesRun(unittest.TestCase):
+    """Why 6: validate accepted scenes that then failed at run time (exit 1 or 3) without naming a key."""
+
+    def check(self, name, old, new, *phrases):
+        scene = scene_variant(f"faults_validate_{name}.toml", old, new)
+        p = demfdm("validate", scene, "--bin-dir", BIN)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        assert_no_traceback(self, p)
+        for phrase in phrases:
+            self.assertIn(phrase, p.stderr)
+
+    def test_grid_lines_the_coordinates_cannot_resolve(self):
+        # At across_ratio 1.1 the small cell's x lines stop increasing from 387 zones on (the default cell's
+        # from 172): the rounding of the summed zone widths overtakes the last one.
+        self.check("grid_lines", "zones_across = 8", "zones_across = 400", "clay.grid.zones_across", "across_ratio")
+
+    def test_radius_min_named_for_its_own_value(self):
+        self.check("radius_min", "radius_min = 0.5e-3", "radius_min = 1e308", "radius_min")
+
+    def test_grains_too_many_for_max_balls(self):
+        self.check("fine_grains", "radius_min = 0.5e-3\nradius_max = 0.75e-3", "radius_min = 1e-6\nradius_max = 2e-6",
+                   "radius_min", "max_balls")
+
+    def test_ball_stiffness_overflowing(self):
+        self.check("kn", "kn = 5.0e7", "kn = 1e308", "kn", "finite")
+
+    def test_ball_density_overflowing(self):
+        self.check("density", "density = 2650.0", "density = 1e308", "density", "finite")
+
+    def test_the_small_cell_itself_is_valid(self):
+        p = demfdm("validate", SCENE, "--bin-dir", BIN)
+        self.assertEqual(p.returncode, 0, p.stderr)
 
 
 class NoOutWritesNothing(unittest.TestCase):

@@ -19,6 +19,7 @@
 #include "demfdm/dem/gradation.hpp"
 #include "demfdm/dem/inertial_number.hpp"
 #include "demfdm/dem/instability_error.hpp"
+#include "demfdm/dem_coupled/dem_scene_limits.hpp"
 
 namespace demfdm::dem_coupled {
 
@@ -491,7 +492,8 @@ int serve_coupled(const protocol::ServerOptions& options, const protocol::Transp
 
 int validate_coupled_scene(const std::string& path) {
   try {
-    (void)read_coupled_dem_scene(ScenarioTable::from_file(path));
+    const auto root = ScenarioTable::from_file(path);
+    check_dem_scene_limits(root, read_coupled_dem_scene(root));
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitUsageError;

@@ -75,8 +75,10 @@ DemSceneCommon read_dem_common(const ScenarioTable& dem) {
     }
     for (std::size_t k = 0; k < size.size(); ++k) out.gradation.sieve.emplace_back(size[k], passing[k]);
   } else {
-    out.gradation.min_radius = g.real("radius_min", kPositive);
-    out.gradation.max_radius = g.real("radius_max", kPositive);
+    // Grains, not boulders: each radius checked on its own key before the pair is (radius_min = 1e308 is
+    // radius_min's error).
+    out.gradation.min_radius = g.real("radius_min", RealRange::open_closed(0.0, 1.0));
+    out.gradation.max_radius = g.real("radius_max", RealRange::open_closed(0.0, 1.0));
   }
   try {
     dem::validate(out.gradation);

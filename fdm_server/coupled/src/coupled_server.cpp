@@ -12,6 +12,7 @@
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/common/version.hpp"
 #include "demfdm/fdm_coupled/coupled_fdm_side.hpp"
+#include "demfdm/fdm_coupled/unit_cell_limits.hpp"
 #include "demfdm/protocol/fdm_session.hpp"
 
 namespace demfdm::fdm_coupled {
@@ -90,7 +91,7 @@ int validate_unit_cell_scene(const std::string& path) {
       std::fprintf(stderr, "scenario error: %s: missing required key 'cell' (a coupled unit-cell scene)\n", path.c_str());
       return kExitUsageError;
     }
-    (void)read_unit_cell_scene(root);
+    check_unit_cell_limits(root, read_unit_cell_scene(root));
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitUsageError;

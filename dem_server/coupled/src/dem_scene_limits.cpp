@@ -1,0 +1,72 @@
+#include "demfdm/dem_coupled/dem_scene_limits.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "demfdm/common/unit_cell_dimensions.hpp"
+#include "demfdm/dem/gradation.hpp"
+
+namespace demfdm::dem_coupled {
+
+void check_dem_scene_limits(const ScenarioTable& root, const CoupledDemScene& scene) {
+  const auto dem = root.table("dem");
+  const auto& common = scene.common;
+  const double r_min = dem::smallest_radius(common.gradation);
+  const double r_max = dem::largest_radius(common.gradation);
+  const bool sieve = !common.gradation.sieve.empty();
+  const auto gradation = dem.table("gradation");
+  const char* min_key = sieve ? "sieve_size" : "radius_min";
+  const char* max_key = sieve ? "sieve_size" : "radius_max";
+
+  if (root.contains("cell")) {
+    const UnitCellDimensions cell = read_unit_cell_dimensions(root.table("cell"));
+    const double b = cell.plane_strain.column_half_width;
+    if (cell.has_column() && b > 0.0) {
+      // Each radius on its own key: radius_min = 1e308 is radius_min's fault, not radius_max's.
+      if (r_min > 0.5 * b) {
+        throw gradation.error(min_key, fmt::format("gives grains of radius {} m; the column's half width is {} m "
+                                                   "(plane strain b_c): at most {} m fits",
+                                                   r_min, b, 0.5 * b));
+      }
+      if (r_max > 0.5 * b) {
+        throw gradation.error(max_key, fmt::format("gives grains of radius {} m; the column's half width is {} m "
+                                                   "(plane strain b_c): at most {} m fits",
+                                                   r_max, b, 0.5 * b));
+      }
+      const double porosity = scene.radius_expansion ? scene.target_porosity : scene.deposition.porosity;
+      const double r_mean = 0.5 * (r_min + r_max);
+      const double estimate = b * cell.column_length * (1.0 - porosity) / (std::numbers::pi * r_mean * r_mean);
+      if (!(estimate <= static_cast<double>(scene.deposition.max_balls))) {
+        throw gradation.error(min_key, fmt::format("gives about {:.3g} grains for the column ({} m x {} m at "
+                                                   "porosity {}), more than dem.column.max_balls = {}; use larger "
+                                                   "grains or raise max_balls (at most 2000000)",
+                                                   estimate, b, cell.column_length, porosity,
+                                                   scene.deposition.max_balls));
+      }
+    }
+  }
+
+  const double thickness = common.settings.thickness;
+  const double m_min = common.ball.density * std::numbers::pi * r_min * r_min * thickness;
+  const double m_max = common.ball.density * std::numbers::pi * r_max * r_max * thickness;
+  const auto ball = dem.table("ball");
+  if (!std::isnormal(m_min) || !std::isfinite(m_max)) {
+    throw ball.error("density", fmt::format("= {} kg/m3 gives grain masses from {} to {} kg: outside the range of "
+                                            "finite, normal numbers",
+                                            common.ball.density, m_min, m_max));
+  }
+  for (const auto& [table, kn] : {std::pair{ball, common.ball.kn}, std::pair{dem.table("wall"), common.wall.kn}}) {
+    // A contact force of kn times a grain's radius must stay finite, and the critical step must not underflow.
+    const double force = kn * r_max * thickness;
+    const double step = std::sqrt(m_min / kn);
+    if (!std::isfinite(force) || !std::isnormal(step)) {
+      throw table.error("kn", fmt::format("= {} N/m2 gives contact forces up to {} N and a critical time step of "
+                                          "{} s: outside the range of finite, normal numbers",
+                                          kn, force, step));
+    }
+  }
+}
+
+}  // namespace demfdm::dem_coupled
