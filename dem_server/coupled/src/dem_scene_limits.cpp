@@ -48,22 +48,27 @@ void check_dem_scene_limits(const ScenarioTable& root, const CoupledDemScene& sc
     }
   }
 
+  // Sums a run forms: over all grains (masses, gravity) and over all contacts, at most 3 per grain (disks in
+  // 2D touch at most 6 neighbours, each contact shared by two); a grain gathers the stiffness of up to 6.
+  constexpr double kContactsPerGrain = 3.0, kContactsOfOneGrain = 6.0;
+  const double grains = static_cast<double>(scene.deposition.max_balls);
   const double thickness = common.settings.thickness;
   const double m_min = common.ball.density * std::numbers::pi * r_min * r_min * thickness;
-  const double m_max = common.ball.density * std::numbers::pi * r_max * r_max * thickness;
+  const double m_total = common.ball.density * std::numbers::pi * r_max * r_max * thickness * grains;
   const auto ball = dem.table("ball");
-  if (!std::isnormal(m_min) || !std::isfinite(m_max)) {
-    throw ball.error("density", fmt::format("= {} kg/m3 gives grain masses from {} to {} kg: outside the range of "
-                                            "finite, normal numbers",
-                                            common.ball.density, m_min, m_max));
+  if (!std::isnormal(m_min) || !std::isfinite(m_total)) {
+    throw ball.error("density", fmt::format("= {} kg/m3 gives grain masses from {} kg and {} kg for {} grains: "
+                                            "outside the range of finite, normal numbers",
+                                            common.ball.density, m_min, m_total, grains));
   }
   for (const auto& [table, kn] : {std::pair{ball, common.ball.kn}, std::pair{dem.table("wall"), common.wall.kn}}) {
-    // A contact force of kn times a grain's radius must stay finite, and the critical step must not underflow.
-    const double force = kn * r_max * thickness;
-    const double step = std::sqrt(m_min / kn);
+    // Contact forces at an overlap of a radius, summed over every contact, must stay finite, and the critical
+    // step of the lightest grain held by 6 contacts must not underflow.
+    const double force = kn * r_max * thickness * kContactsPerGrain * grains;
+    const double step = std::sqrt(m_min / (kContactsOfOneGrain * kn));
     if (!std::isfinite(force) || !std::isnormal(step)) {
-      throw table.error("kn", fmt::format("= {} N/m2 gives contact forces up to {} N and a critical time step of "
-                                          "{} s: outside the range of finite, normal numbers",
+      throw table.error("kn", fmt::format("= {} N/m2 gives contact forces summing up to {} N and a critical time "
+                                          "step of {} s: outside the range of finite, normal numbers",
                                           kn, force, step));
     }
   }
