@@ -1,6 +1,7 @@
 #include "demfdm/dem_config/validate_scene.hpp"
 
 #include "demfdm/dem_config/coupled_scene.hpp"
+#include "demfdm/dem_config/dem_scene_limits.hpp"
 #include "demfdm/dem_config/scene_kind.hpp"
 #include "demfdm/dem_config/standalone_scene.hpp"
 
@@ -10,7 +11,7 @@ void validate_scene(const ScenarioTable& root) {
   if (scene_kind_of(root) == SceneKind::kStandalone) {
     (void)read_standalone_scene(root);
   } else {
-    (void)read_coupled_dem_scene(root);
+    check_dem_scene_limits(root, read_coupled_dem_scene(root));
   }
 }
 

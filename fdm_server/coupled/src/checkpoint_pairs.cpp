@@ -8,6 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "demfdm/common/text_hash.hpp"
 #include "demfdm/protocol/server_command_line.hpp"
 
 namespace demfdm::fdm_coupled {
@@ -26,14 +27,21 @@ std::string CheckpointPairs::write_fdm_file(std::uint64_t cycle, const std::func
   return name;
 }
 
-void CheckpointPairs::commit(std::uint64_t cycle, const std::string& fdm_name, const std::string& dem_path) {
+void CheckpointPairs::commit(std::uint64_t cycle, const std::string& fdm_name, const std::string& dem_path,
+                             std::uint64_t scenario_hash, const RunTotals& totals) {
   const std::string dem_name = std::filesystem::path(dem_path).filename().string();
   {
     std::ofstream index(index_path() + ".tmp");
     index << "# The last complete checkpoint pair of this run (scripts/demfdm resume DIR continues from it).\n"
           << "cycle = " << cycle << "\n"
           << "fdm = \"" << fdm_name << "\"\n"
-          << "dem = \"" << dem_name << "\"\n";
+          << "dem = \"" << dem_name << "\"\n"
+          << "# The scenario it continues (FNV-1a 64 of the scenario text): a resume with another one is refused.\n"
+          << "scenario_hash = \"" << hash_hex(scenario_hash) << "\"\n"
+          << "# The run so far, over all its launches (the summary of a resumed run adds its own).\n"
+          << fmt::format("wall_time_s = {}\nbytes_sent = {}\nbytes_received = {}\n", totals.wall_time,
+                         totals.bytes_sent, totals.bytes_received);
+    if (!index) throw std::runtime_error("cannot write " + index_path() + ".tmp");
   }
   std::filesystem::rename(index_path() + ".tmp", index_path());
   const auto dir = std::filesystem::path(out_dir_);
@@ -46,7 +54,9 @@ void CheckpointPairs::commit(std::uint64_t cycle, const std::string& fdm_name, c
   }
 }
 
-std::string CheckpointPairs::fdm_file_to_resume() const {
+CheckpointPairs::ResumePoint CheckpointPairs::fdm_file_to_resume(std::uint64_t scenario_hash,
+                                                                 const std::string& scenario_source) const {
+  if (out_dir_.empty()) throw protocol::UsageError("--resume needs --out DIR (the run's directory)");
   const auto path = index_path();
   toml::table index;
   try {
@@ -56,7 +66,18 @@ std::string CheckpointPairs::fdm_file_to_resume() const {
   }
   const auto fdm_name = index["fdm"].value<std::string>();
   if (!fdm_name) throw protocol::UsageError(fmt::format("cannot resume: '{}' names no fdm checkpoint", path));
-  return (std::filesystem::path(out_dir_) / *fdm_name).string();
+  if (const auto recorded = index["scenario_hash"].value<std::string>();
+      recorded && *recorded != hash_hex(scenario_hash)) {
+    throw protocol::UsageError(fmt::format("cannot resume: {} is not the scenario the checkpoint was written with "
+                                           "(scenario hash {}, checkpoint's {})",
+                                           scenario_source, hash_hex(scenario_hash), *recorded));
+  }
+  ResumePoint point;
+  point.fdm_path = (std::filesystem::path(out_dir_) / *fdm_name).string();
+  point.earlier.wall_time = index["wall_time_s"].value_or(0.0);
+  point.earlier.bytes_sent = static_cast<std::uint64_t>(index["bytes_sent"].value_or(std::int64_t{0}));
+  point.earlier.bytes_received = static_cast<std::uint64_t>(index["bytes_received"].value_or(std::int64_t{0}));
+  return point;
 }
 
 }  // namespace demfdm::fdm_coupled

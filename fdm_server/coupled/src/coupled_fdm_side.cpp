@@ -38,18 +38,28 @@ CoupledFdmSide::CoupledFdmSide(const fdm_config::UnitCellScene& scene, const Sce
       schedule_(scene.loading),
       progress_(options_.progress_lines),
       checkpoints_(options_.out_dir) {
-  if (options_.resume) set_aside_files_of_the_interrupted_run(options_.out_dir);
-  recorder_ = std::make_unique<UnitCellRecorder>(options_.out_dir, scene_, scenario, cell_.model);
+  recorder_ = std::make_unique<UnitCellRecorder>(scene_);
   if (scene_.cell.has_column()) interface_ = InterfaceMap(cell_.mesh, scene_.cell);
+  // A resume reads and checks its whole checkpoint before any file of out_dir changes: a refused resume
+  // leaves the directory as it was.
   if (options_.resume) resume_from_checkpoint();
+  if (!options_.out_dir.empty()) open_output(scenario);  // without --out: no files (SPEC.md section 8)
   started_ = std::chrono::steady_clock::now();
+}
+
+void CoupledFdmSide::open_output(const ScenarioTable* scenario) {
+  if (options_.resume) set_aside_files_of_the_interrupted_run(options_.out_dir);
+  recorder_->open_files(options_.out_dir, scene_, scenario, cell_.model);
+  // The history up to the checkpoint comes along into the new results.h5; the old file is kept beside it.
+  if (options_.resume) recorder_->copy_history_until(options_.out_dir, static_cast<double>(cycle_offset_));
 }
 
 CoupledFdmSide::~CoupledFdmSide() = default;
 
 std::uint64_t CoupledFdmSide::offered_capabilities() const {
   std::uint64_t c = protocol::capability::kSnapshot;
-  if (scene_.coupling.checkpoint_interval > 0) c |= protocol::capability::kCheckpoint;
+  // Checkpoints need a directory to land in.
+  if (scene_.coupling.checkpoint_interval > 0 && recorder_->has_files()) c |= protocol::capability::kCheckpoint;
   if (scene_.coupling.use_node_stiffness) c |= protocol::capability::kNodeStiffness;
   if (scene_.coupling.mode == fdm_config::CouplingMode::concurrent) c |= protocol::capability::kConcurrentExchange;
   return c;
@@ -150,14 +160,20 @@ std::optional<std::string> CoupledFdmSide::snapshot_due(std::uint64_t session_cy
   return recorder_->snapshot_due(cycle_offset_ + session_cycle, schedule_.settlement(), interface_, cell_.model);
 }
 
+double CoupledFdmSide::session_wall_time() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+}
+
 UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
   UnitCellSummary s = recorder_->summary(schedule_.settlement(), interface_, cell_.model);
-  s.cycles = cycles_;
-  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  // A resumed run's summary counts the whole run: its cycles from the start, and the wall time and bytes of the
+  // launches before this one up to the checkpoint it continues (recorded in checkpoint.toml) plus this one's.
+  s.cycles = cycle_offset_ + cycles_;
+  s.wall_time = earlier_.wall_time + session_wall_time();
   s.completion = completion;
   s.coupling_mode = exchange_.concurrent() ? "concurrent" : "serial";
-  s.bytes_sent = traffic_.bytes_sent;
-  s.bytes_received = traffic_.bytes_received;
+  s.bytes_sent = earlier_.bytes_sent + traffic_.bytes_sent;
+  s.bytes_received = earlier_.bytes_received + traffic_.bytes_received;
   if (cycles_ > 0) {
     s.bytes_sent_per_cycle = static_cast<double>(cycle_traffic_.bytes_sent) / static_cast<double>(cycles_);
     s.bytes_received_per_cycle = static_cast<double>(cycle_traffic_.bytes_received) / static_cast<double>(cycles_);
@@ -217,7 +233,10 @@ void CoupledFdmSide::on_checkpoint_ack(const protocol::CheckpointAck& ack) {
     save_state(out);
   });
   recorder_->flush();
-  checkpoints_.commit(cycle, name, ack.text);
+  const protocol::ChannelTraffic traffic = channel_ ? channel_->traffic() : traffic_;
+  checkpoints_.commit(cycle, name, ack.text, scene_.text_hash,
+                      {earlier_.wall_time + session_wall_time(), earlier_.bytes_sent + traffic.bytes_sent,
+                       earlier_.bytes_received + traffic.bytes_received});
 }
 
 // The order is the file's layout: clock, loading schedule, the reply to the checkpoint's cycle, the recorder,
@@ -265,13 +284,16 @@ void CoupledFdmSide::load_state(std::istream& i) {
 }
 
 void CoupledFdmSide::resume_from_checkpoint() {
-  const std::string path = checkpoints_.fdm_file_to_resume();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw protocol::UsageError(fmt::format("cannot resume: cannot open '{}'", path));
-  cell_.model = fdm::read_checkpoint(in);
-  load_state(in);
-  // The history up to the checkpoint comes along into the new results.h5; the old file is kept beside it.
-  recorder_->copy_history_until(options_.out_dir, static_cast<double>(cycle_offset_));
+  const CheckpointPairs::ResumePoint point = checkpoints_.fdm_file_to_resume(scene_.text_hash, scene_.source);
+  earlier_ = point.earlier;
+  std::ifstream in(point.fdm_path, std::ios::binary);
+  if (!in) throw protocol::UsageError(fmt::format("cannot resume: cannot open '{}'", point.fdm_path));
+  try {
+    cell_.model = fdm::read_checkpoint(in);
+    load_state(in);
+  } catch (const std::exception& e) {
+    throw protocol::UsageError(fmt::format("cannot resume: '{}' is unreadable: {}", point.fdm_path, e.what()));
+  }
 }
 
 }  // namespace demfdm::fdm_coupled

@@ -14,9 +14,11 @@
 
 namespace demfdm::fdm_coupled {
 
-UnitCellRecorder::UnitCellRecorder(const std::string& out_dir, const fdm_config::UnitCellScene& scene,
-                                   const ScenarioTable* scenario, const fdm::FdmModel& model)
-    : cell_(scene.cell), coupling_(scene.coupling) {
+UnitCellRecorder::UnitCellRecorder(const fdm_config::UnitCellScene& scene)
+    : cell_(scene.cell), coupling_(scene.coupling) {}
+
+void UnitCellRecorder::open_files(const std::string& out_dir, const fdm_config::UnitCellScene& scene,
+                                  const ScenarioTable* scenario, const fdm::FdmModel& model) {
   results_ = std::make_unique<UnitCellResults>(out_dir, scene, scenario);
   grid_file_ = std::make_unique<H5File>(H5File::create((std::filesystem::path(out_dir) / "fdm.h5").string()));
   if (scenario) stamp_run_metadata(*grid_file_, *scenario, "fdm");
@@ -89,7 +91,7 @@ void UnitCellRecorder::record(std::uint64_t cycle) {
   r.segment_force_x = segment_fx_;
   r.segment_force_y = segment_fy_;
   last_row_ = r;
-  if (sample) results_->append(r);
+  if (sample && results_) results_->append(r);
 }
 
 std::optional<std::string> UnitCellRecorder::snapshot_due(std::uint64_t cycle, double settlement,
@@ -97,13 +99,16 @@ std::optional<std::string> UnitCellRecorder::snapshot_due(std::uint64_t cycle, d
   const auto& s = coupling_.snapshot_settlements;
   if (next_snapshot_ >= s.size() || settlement + 1e-15 < s[next_snapshot_]) return std::nullopt;
   while (next_snapshot_ < s.size() && settlement + 1e-15 >= s[next_snapshot_]) ++next_snapshot_;
-  results_->interface_profile(snapshots_written_++, settlement, cycle, map.side_x(model), map.side_y(model));
-  grid_output_->snapshot(model);
+  if (results_) {
+    results_->interface_profile(snapshots_written_++, settlement, cycle, map.side_x(model), map.side_y(model));
+    grid_output_->snapshot(model);
+  }
   return fmt::format("settlement-{:.3f}mm", settlement * 1000.0);
 }
 
 void UnitCellRecorder::write_final_state(double settlement, std::uint64_t cycles, const InterfaceMap& map,
                                          const fdm::FdmModel& model) {
+  if (!results_) return;
   if (map.has_side()) {
     results_->interface_profile(snapshots_written_++, settlement, cycles, map.side_x(model), map.side_y(model));
   }
@@ -133,9 +138,13 @@ UnitCellSummary UnitCellRecorder::summary(double settlement, const InterfaceMap&
   return s;
 }
 
-void UnitCellRecorder::write_summary(const UnitCellSummary& summary) { results_->write_summary(summary); }
+void UnitCellRecorder::write_summary(const UnitCellSummary& summary) {
+  if (results_) results_->write_summary(summary);
+}
 
-void UnitCellRecorder::flush() { results_->flush(); }
+void UnitCellRecorder::flush() {
+  if (results_) results_->flush();
+}
 
 void UnitCellRecorder::copy_history_until(const std::string& out_dir, double last_cycle) {
   results_->copy_history_until(out_dir, last_cycle);

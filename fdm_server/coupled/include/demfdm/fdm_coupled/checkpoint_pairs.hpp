@@ -15,16 +15,30 @@ namespace demfdm::fdm_coupled {
 // in case the newest turns out unreadable).
 class CheckpointPairs {
  public:
+  // The run so far over all its launches, recorded in the index so that a resumed run's summary counts the
+  // whole run.
+  struct RunTotals {
+    double wall_time = 0.0;
+    std::uint64_t bytes_sent = 0, bytes_received = 0;
+  };
+  // What a resume continues from: this side's file and the totals of the launches before it.
+  struct ResumePoint {
+    std::string fdm_path;
+    RunTotals earlier;
+  };
+
   explicit CheckpointPairs(std::string out_dir) : out_dir_(std::move(out_dir)) {}
 
   // Writes the FDM file of `cycle` by `write` and returns its name (in out_dir).
   std::string write_fdm_file(std::uint64_t cycle, const std::function<void(std::ostream&)>& write) const;
-  // Names the pair (this side's file, the DEM side's `dem_path`) in the index and drops pairs older than the
-  // previous one.
-  void commit(std::uint64_t cycle, const std::string& fdm_name, const std::string& dem_path);
+  // Names the pair (this side's file, the DEM side's `dem_path`) in the index with the scenario's hash and the
+  // run's totals, and drops pairs older than the previous one.
+  void commit(std::uint64_t cycle, const std::string& fdm_name, const std::string& dem_path,
+              std::uint64_t scenario_hash, const RunTotals& totals);
 
-  // The FDM file the index names, for --resume; protocol::UsageError when there is no readable index.
-  std::string fdm_file_to_resume() const;
+  // The FDM file the index names, for --resume; protocol::UsageError when there is no readable index or it was
+  // written with another scenario (`scenario_source` names this run's in the message).
+  ResumePoint fdm_file_to_resume(std::uint64_t scenario_hash, const std::string& scenario_source) const;
 
  private:
   std::string index_path() const;

@@ -40,7 +40,7 @@ namespace demfdm::fdm_coupled {
 class CoupledFdmSide final : public protocol::FdmSessionHandler {
  public:
   struct Options {
-    std::string out_dir = ".";
+    std::string out_dir;  // empty: write no files (a server started without --out)
     bool progress_lines = true;  // JSON progress lines on stdout (read by scripts/demfdm)
     bool resume = false;         // continue from the checkpoint named by out_dir/checkpoint.toml
   };
@@ -69,6 +69,9 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   // Runs the cell without a DEM side (untreated clay, or a column-less check): same loop, no loads.
   void run_alone(double time_step);
 
+  // The channel of the session, for its byte counts at a checkpoint (none: the counts of the last on_traffic).
+  void attach_channel(const protocol::Channel* channel) { channel_ = channel; }
+
   double settlement() const { return schedule_.settlement(); }
   // What finish() wrote to summary.json; none before.
   const std::optional<UnitCellSummary>& written_summary() const { return written_summary_; }
@@ -79,6 +82,8 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   void save_state(std::ostream& out) const;
   void load_state(std::istream& in);
   void resume_from_checkpoint();
+  void open_output(const ScenarioTable* scenario);
+  double session_wall_time() const;
   void record(std::uint64_t cycle);
   UnitCellSummary summarize(const std::string& completion) const;
 
@@ -96,6 +101,9 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   std::uint64_t cycles_ = 0;        // cycles of this session
   std::uint64_t cycle_offset_ = 0;  // cycles before this session (a resumed run)
   protocol::ChannelTraffic traffic_, cycle_traffic_;
+  const protocol::Channel* channel_ = nullptr;
+  // The launches before this one, up to the checkpoint it resumes (checkpoint.toml); zero for a fresh run.
+  CheckpointPairs::RunTotals earlier_;
   std::chrono::steady_clock::time_point started_;
   bool finished_ = false;
   std::optional<UnitCellSummary> written_summary_;

@@ -24,9 +24,13 @@ namespace demfdm::fdm_coupled {
 // concurrent mode arrives after the next cycle's step; record() joins them.
 class UnitCellRecorder {
  public:
-  // Creates out_dir/results.h5, fdm.h5 and fdm.xdmf, with the grid's first snapshot.
-  UnitCellRecorder(const std::string& out_dir, const fdm_config::UnitCellScene& scene, const ScenarioTable* scenario,
-                   const fdm::FdmModel& model);
+  // Measures and keeps the figures; writes no file until open_files.
+  explicit UnitCellRecorder(const fdm_config::UnitCellScene& scene);
+  // Creates out_dir/results.h5, fdm.h5 and fdm.xdmf, with the grid's first snapshot. Without it (a server
+  // started without --out, SPEC.md section 8) the recorder writes nothing.
+  void open_files(const std::string& out_dir, const fdm_config::UnitCellScene& scene, const ScenarioTable* scenario,
+                  const fdm::FdmModel& model);
+  bool has_files() const { return results_ != nullptr; }
   ~UnitCellRecorder();
 
   // The clay's part of the row of `cycle`; `last_cycle` forces the row to be written.
