@@ -2,10 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace demfdm::protocol {
 
 Channel::Channel(std::unique_ptr<Transport> transport, std::chrono::milliseconds io_timeout)
-    : transport_(std::move(transport)), io_timeout_(io_timeout) {}
+    : transport_(std::move(transport)),
+      io_timeout_(io_timeout),
+      handshake_timeout_(io_timeout),
+      session_max_payload_(transport_->max_payload()) {
+  transport_->set_max_payload(std::min(session_max_payload_, kMaxHandshakePayloadBytes));
+}
 
 void Channel::send_raw(std::span<const std::byte> bytes) {
   ++send_sequence_;
@@ -26,7 +33,12 @@ void Channel::require_type(const FrameView& f, MessageType type) {
 const FrameView& Channel::receive() {
   for (;;) {
     const auto waiting = std::chrono::steady_clock::now();
-    transport_->receive_frame(receive_buffer_, io_timeout_);
+    try {
+      transport_->receive_frame(receive_buffer_, negotiated_ ? io_timeout_ : handshake_timeout_);
+    } catch (const ProtocolError& e) {
+      link_lost_ = e.code() == ErrorCode::kPeerClosed || e.code() == ErrorCode::kTruncated;
+      throw;
+    }
     traffic_.receive_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - waiting).count();
     traffic_.bytes_received += receive_buffer_.size();
     ++traffic_.frames_received;
@@ -78,6 +90,7 @@ ChannelTraffic operator-(const ChannelTraffic& later, const ChannelTraffic& earl
 void mark_negotiated(Channel& channel, Version v) {
   channel.version_ = v;
   channel.negotiated_ = true;
+  channel.transport_->set_max_payload(channel.session_max_payload_);
 }
 
 }  // namespace demfdm::protocol

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "demfdm/protocol/crc32c.hpp"
 #include "demfdm/protocol/protocol_error.hpp"
@@ -69,7 +70,7 @@ void expect_cycle_zero(const FrameView& f) {
   }
 }
 
-// SPEC.md section 3, rule 9.
+// SPEC.md section 3, rule 8.3.
 void finish_payload(const FrameView& f, const PayloadReader& r, Version own) {
   if (r.remaining() == 0) return;
   const bool newer_minor = f.header.version_major == own.major && f.header.version_minor > own.minor;
@@ -542,14 +543,16 @@ void check_tag(const std::string& tag, std::uint64_t cycle) {
 }
 }  // namespace
 
-// CHECKPOINT_REQUEST and SNAPSHOT_REQUEST share one layout: a tag (SPEC.md 5.8, 5.9).
+// CHECKPOINT_REQUEST and SNAPSHOT_REQUEST share one layout: a tag (SPEC.md 5.8, 5.9). A checkpoint's tag
+// names files, so it has the file-name rule (check_tag); a snapshot's tag is a label only: any string
+// within the limit, empty included.
 template <typename TaggedRequest>
 void decode_tagged_request(const FrameView& f, TaggedRequest& out, Version own) {
   expect_type(f, TaggedRequest::kType);
   PayloadReader r(f.payload, f.header.cycle);
   out.cycle = f.header.cycle;
   out.tag = r.get_string("tag", kMaxShortString);
-  check_tag(out.tag, out.cycle);
+  if constexpr (std::is_same_v<TaggedRequest, CheckpointRequest>) check_tag(out.tag, out.cycle);
   finish_payload(f, r, own);
 }
 

@@ -11,6 +11,16 @@ namespace {
   throw ProtocolError(code, text, cycle);
 }
 
+// CHECKPOINT_REQUEST, SNAPSHOT_REQUEST and SHUTDOWN are sent between cycles and carry the last completed
+// cycle (SPEC.md sections 5.8-5.10): any other cycle is cycle_order.
+void check_control_cycle(Channel& channel, const char* what, std::uint64_t cycle, std::uint64_t last_cycle) {
+  if (cycle != last_cycle) {
+    refuse(channel, ErrorCode::kCycleOrder, cycle,
+           fmt::format("{} for cycle {} after cycle {} (it must carry the last completed cycle, {})", what, cycle,
+                       last_cycle, last_cycle));
+  }
+}
+
 }  // namespace
 
 std::uint64_t serve_dem_session(Channel& channel, DemSessionHandler& handler, const DemHandshakePolicy& policy_in) {
@@ -60,6 +70,7 @@ std::uint64_t serve_dem_session(Channel& channel, DemSessionHandler& handler, co
             refuse(channel, ErrorCode::kUnexpectedMessage, request.cycle,
                    "CHECKPOINT_REQUEST without the checkpoint capability");
           }
+          check_control_cycle(channel, "CHECKPOINT_REQUEST", request.cycle, last_cycle);
           CheckpointAck reply = handler.write_checkpoint(request);
           reply.cycle = request.cycle;
           channel.send(reply);
@@ -68,12 +79,16 @@ std::uint64_t serve_dem_session(Channel& channel, DemSessionHandler& handler, co
         case MessageType::kSnapshotRequest: {
           SnapshotRequest request;
           decode_payload(f, request, channel.version());
+          check_control_cycle(channel, "SNAPSHOT_REQUEST", request.cycle, last_cycle);
+          // Without the capability the request is skipped, as by a receiver that does not know it (it is
+          // flagged optional; SPEC.md section 5.9).
           if (accepted & capability::kSnapshot) handler.write_snapshot(request);
           break;
         }
         case MessageType::kShutdown: {
           Shutdown request;
           decode_payload(f, request, channel.version());
+          check_control_cycle(channel, "SHUTDOWN", request.cycle, last_cycle);
           handler.finish(request.reason);
           channel.send(ShutdownAck{request.cycle});
           channel.close();

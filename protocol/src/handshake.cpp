@@ -9,6 +9,19 @@ namespace {
 std::string range_text(Version a, Version b) { return fmt::format("{}.{}..{}.{}", a.major, a.minor, b.major, b.minor); }
 }  // namespace
 
+bool tokens_equal(std::string_view a, std::string_view b) noexcept {
+  // Every byte of the longer string is compared and the differences OR-ed together, with no branch on the
+  // data, so the time taken does not tell a guessing peer how many leading bytes it got right.
+  const std::size_t n = std::max(a.size(), b.size());
+  unsigned difference = a.size() == b.size() ? 0u : 1u;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto x = static_cast<unsigned char>(i < a.size() ? a[i] : 0);
+    const auto y = static_cast<unsigned char>(i < b.size() ? b[i] : 0);
+    difference |= static_cast<unsigned>(x ^ y);
+  }
+  return difference == 0;
+}
+
 std::optional<Version> choose_version(Version our_min, Version our_max, Version their_min, Version their_max) {
   const Version hi = std::min(our_max, their_max);
   const Version lo = std::max(our_min, their_min);
@@ -24,7 +37,8 @@ Hello accept_handshake(Channel& channel, const DemHandshakePolicy& policy, std::
     refuse(ErrorCode::kRoleConflict,
            fmt::format("HELLO claims role {}, but this side is the dem side; connect an fdm side", role_name(hello.role)));
   }
-  if (hello.token != policy.token) {
+  // The empty token is never valid (SPEC.md section 4): a side without a token file accepts only itself.
+  if (hello.token.empty() || !tokens_equal(hello.token, policy.token)) {
     refuse(ErrorCode::kBadToken,
            "session token does not match: give both sides the same --token-file (the orchestrator writes one per run)");
   }

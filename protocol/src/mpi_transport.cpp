@@ -149,6 +149,9 @@ MpiTransport::~MpiTransport() {
 
 std::string MpiTransport::describe() const { return description_; }
 
+void MpiTransport::set_max_payload(std::uint32_t bytes) { options_.max_payload = bytes; }
+std::uint32_t MpiTransport::max_payload() const { return options_.max_payload; }
+
 void MpiTransport::send_bytes(const std::byte* data, std::size_t size) {
   MPI_Request request = MPI_REQUEST_NULL;
   MPI_Isend(data, static_cast<int>(size), MPI_BYTE, peer_rank_, tag_, communicator_, &request);

@@ -192,6 +192,9 @@ StreamTransport::~StreamTransport() { close(); }
 
 std::string StreamTransport::describe() const { return impl_->description; }
 
+void StreamTransport::set_max_payload(std::uint32_t bytes) { impl_->options.max_payload = bytes; }
+std::uint32_t StreamTransport::max_payload() const { return impl_->options.max_payload; }
+
 int StreamTransport::native_handle() const {
   return impl_->socket.is_open() ? static_cast<int>(impl_->socket.native_handle()) : -1;
 }
@@ -415,7 +418,7 @@ class StreamListener final : public Listener {
 
   Address bound_address() const override { return bound_; }
 
-  std::unique_ptr<Transport> accept(std::chrono::milliseconds timeout) override {
+  std::unique_ptr<Transport> accept_connection(std::chrono::milliseconds timeout) override {
     if (!acceptor_.is_open()) {
       throw ProtocolError(ErrorCode::kInternal,
                           fmt::format("{}: accept on a listener that is closed or already has its peer",
@@ -441,7 +444,6 @@ class StreamListener final : public Listener {
                           fmt::format("accepting a peer on {} failed: {}", bound_.to_string(), result.message()));
     }
     set_no_delay(peer);
-    close();  // exactly one peer
     impl->socket = asio::generic::stream_protocol::socket(std::move(peer));
     return std::make_unique<StreamTransport>(std::move(impl));
   }

@@ -13,7 +13,7 @@ class MpiListener final : public Listener {
 
   Address bound_address() const override { return address_; }
 
-  std::unique_ptr<Transport> accept(std::chrono::milliseconds) override {
+  std::unique_ptr<Transport> accept_connection(std::chrono::milliseconds) override {
     if (accepted_) {
       throw ProtocolError(ErrorCode::kInternal,
                           address_.to_string() + ": accept on a listener that already has its peer");

@@ -37,13 +37,19 @@ endforeach()
 
 # Over MPI: the kit and the side under test as the two ranks of one MPMD job (one session per job, so only the
 # checks that end in order: both ranks must exit 0 for mpiexec to succeed).
+# Both ranks present one token (SPEC.md section 4: the empty token is never valid), from a file only its
+# owner may read.
+set(demfdm_conformance_mpi_token ${CMAKE_CURRENT_BINARY_DIR}/mpi_session.token)
+file(WRITE ${demfdm_conformance_mpi_token} "conformance-mpi-token\n")
+file(CHMOD ${demfdm_conformance_mpi_token} PERMISSIONS OWNER_READ OWNER_WRITE)
 function(demfdm_add_mpi_conformance_test name role check)
   set(demfdm_conformance_mpi_environment
     OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
     OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_plm=isolated)
   add_test(NAME ${name}
     COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:protocol_conformance> --role ${role}
-            --connect mpi:// --check ${check} : ${MPIEXEC_NUMPROC_FLAG} 1 ${ARGN} --listen mpi://)
+            --connect mpi:// --check ${check} --token-file ${demfdm_conformance_mpi_token}
+            : ${MPIEXEC_NUMPROC_FLAG} 1 ${ARGN} --listen mpi:// --token-file ${demfdm_conformance_mpi_token})
   set_tests_properties(${name} PROPERTIES TIMEOUT 120 ENVIRONMENT "${demfdm_conformance_mpi_environment}")
 endfunction()
 foreach(check handshake orderly_shutdown physics_exchange)
@@ -58,3 +64,16 @@ if(TARGET fdm_server)
   demfdm_add_mpi_conformance_test(conformance.fdm_server.mpi.orderly_shutdown fdm orderly_shutdown
                                   $<TARGET_FILE:fdm_server> --out ${CMAKE_CURRENT_BINARY_DIR}/fdm_server_mpi)
 endif()
+
+# Fault injection on the handshake (token files, stray connections, a pre-handshake header), and the kit's
+# checks of the 1.2 receiver rules against the mock DEM side: label `system`.
+add_executable(handshake_fault_tests handshake_faults_test.cpp peer_process.cpp)
+target_link_libraries(handshake_fault_tests PRIVATE demfdm_protocol GTest::gtest_main)
+target_compile_definitions(handshake_fault_tests PRIVATE DEMFDM_MOCK_DEM="$<TARGET_FILE:mock_dem>"
+                                                         DEMFDM_MOCK_FDM="$<TARGET_FILE:mock_fdm>")
+include(GoogleTest)
+gtest_discover_tests(handshake_fault_tests TEST_PREFIX "system." PROPERTIES TIMEOUT 180 LABELS system)
+add_test(NAME system.kit_payload_truncated_and_control_cycle
+  COMMAND protocol_conformance --role dem --check payload_truncated --check control_cycle_order
+          --spawn $<TARGET_FILE:mock_dem>)
+set_tests_properties(system.kit_payload_truncated_and_control_cycle PROPERTIES TIMEOUT 120 LABELS system)

@@ -12,6 +12,8 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <cstdio>
 #include <filesystem>
@@ -274,7 +276,10 @@ std::vector<std::pair<std::string, Check>> dem_checks() {
     FdmKit k;
     const Welcome w = initiate_handshake(s.ch(), k.hello(t));
     if (w.role != Role::kDem) fail("WELCOME role is not dem");
-    if (w.version != kProtocolVersion) fail(fmt::format("chose {}.{}, expected 1.0", w.version.major, w.version.minor));
+    if (w.version != kProtocolVersion) {
+      fail(fmt::format("chose {}.{}, expected {}.{} (the highest both offer)", w.version.major, w.version.minor,
+                       kProtocolVersion.major, kProtocolVersion.minor));
+    }
     if (w.capabilities & ~k.hello(t).capabilities) fail("accepted capabilities that were not offered");
     k.accepted = w.capabilities;
     k.define(s);
@@ -369,6 +374,30 @@ std::vector<std::pair<std::string, Check>> dem_checks() {
     b.resize(kHeaderBytes + 10);
     s.ch().send_raw(b);
     s.finish(kLinkLost);
+  });
+  c.emplace_back("payload_truncated", [](const KitOptions& o, const std::string& t) {
+    // A complete frame too short for its fields: the link still works, so the fault is answered (SPEC 1.2).
+    Session s(o, t);
+    FdmKit k;
+    k.start(s);
+    std::vector<std::byte> b;
+    encode_frame(k.velocities(1, 0, 0), FrameMeta{s.ch().version(), s.ch().next_send_sequence(), 0}, b);
+    b.resize(kHeaderBytes + 30);  // time_step, time, node_count, flags: then the arrays are missing
+    store_le<std::uint32_t>(b.data() + 12, 30);
+    reseal(b);
+    s.ch().send_raw(b);
+    s.expect_error(ErrorCode::kTruncated);
+    s.finish(kRefused);
+  });
+  c.emplace_back("control_cycle_order", [](const KitOptions& o, const std::string& t) {
+    // SHUTDOWN (like CHECKPOINT_REQUEST and SNAPSHOT_REQUEST) carries the last completed cycle (SPEC 1.2).
+    Session s(o, t);
+    FdmKit k;
+    k.start(s);
+    for (std::uint64_t n = 1; n <= 5; ++n) (void)k.cycle(s, n);
+    s.ch().send(Shutdown{99, ShutdownReason::kComplete});
+    s.expect_error(ErrorCode::kCycleOrder);
+    s.finish(kRefused);
   });
   c.emplace_back("length_over_limit", [](const KitOptions& o, const std::string& t) {
     Session s(o, t);
@@ -499,7 +528,9 @@ struct DemKit {
     Hello h;
     s.ch().receive_as(h);
     if (h.role != Role::kFdm) fail("HELLO role is not fdm");
-    if (h.max_version < kProtocolVersion || kProtocolVersion < h.min_version) fail("HELLO range excludes 1.0");
+    if (h.max_version < kProtocolVersion || kProtocolVersion < h.min_version) {
+      fail(fmt::format("HELLO range excludes {}.{}", kProtocolVersion.major, kProtocolVersion.minor));
+    }
     if (h.token != s.token()) fail("HELLO token differs from the one in --token-file");
     return h;
   }
@@ -821,7 +852,14 @@ int main(int argc, char** argv) {
     std::mt19937_64 rng(std::random_device{}());
     token = fmt::format("{:016x}{:016x}", rng(), rng());
     own_token_file = fs::temp_directory_path() / fmt::format("demfdm_kit_token_{}", ::getpid());
-    std::ofstream(*own_token_file) << token << "\n";
+    // Readable by the owner only, as a side requires of its token file (SPEC.md section 4).
+    const int fd = ::open(own_token_file->c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    const std::string line = token + "\n";
+    if (fd < 0 || ::fchmod(fd, 0600) != 0 || ::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+      std::fprintf(stderr, "error: cannot write the token file %s\n", own_token_file->c_str());
+      return kExitRuntimeFailure;
+    }
+    ::close(fd);
     o.token_file = own_token_file->string();
   } else {
     try {

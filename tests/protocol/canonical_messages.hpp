@@ -3,6 +3,7 @@
 // `protocol_make_vectors --out protocol/vectors` and are never edited by hand; the tests decode each file and
 // compare it with these values and re-encode it byte for byte, so an accidental change of the wire format fails.
 #include <cmath>
+#include <iterator>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -108,12 +109,33 @@ inline std::vector<CanonicalFrame> canonical_frames() {
 }
 
 // Invalid frames derived from valid ones by one mutation each, with the error a receiver must report.
+// A fault that only a receiver in a session can see (sequence, negotiated version, state, interface counts,
+// cycles) names that receiver: a DEM side that has received the valid vectors `after` (by name, in order) and
+// answered them. `expected` kNone with `skipped` means the receiver must pass over the frame and go on.
 struct InvalidFrame {
   std::string name;
   std::string what;  // the mutation, for the readable twin
   ErrorCode expected;
   std::vector<std::byte> bytes;
+  bool in_session = false;  // true: rejected by a DEM side after `after`, not by the frame alone
+  std::vector<std::string> after = {};
+  bool skipped = false;
 };
+
+// The FDM side's frames of the canonical session, as a DEM side receives them: HELLO, the interface, cycles
+// 1 and 2, a checkpoint and a snapshot at cycle 2, SHUTDOWN (sequence numbers 0 to 6).
+inline const std::vector<std::string>& canonical_fdm_session() {
+  static const std::vector<std::string> names = {"01_hello", "03_interface_definition",
+                                                 "05_cycle_velocities_with_positions", "06_cycle_velocities",
+                                                 "09_checkpoint_request", "11_snapshot_request", "12_shutdown"};
+  return names;
+}
+// Where the frames after CYCLE_VELOCITIES(1) are received: the DEM side is running, at cycle 1.
+inline std::vector<std::string> after_first_cycle() {
+  return {"01_hello", "03_interface_definition", "05_cycle_velocities_with_positions"};
+}
+
+inline void patch_u16(std::vector<std::byte>& b, std::size_t at, std::uint16_t v) { std::memcpy(b.data() + at, &v, 2); }
 
 inline void patch_u32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) { std::memcpy(b.data() + at, &v, 4); }
 
@@ -121,6 +143,161 @@ inline void patch_u32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v
 inline void reseal(std::vector<std::byte>& b) {
   patch_u32(b, 24, 0);
   patch_u32(b, 24, crc32c(b));
+}
+
+// The frame of canonical frame `index` as encoded, and re-encoded with another sequence number / header.
+inline std::vector<std::byte> encoded(const CanonicalFrame& c) {
+  std::vector<std::byte> b;
+  encode_any(c.message, c.meta, b);
+  return b;
+}
+inline std::vector<std::byte> encoded(const AnyMessage& m, Version version, std::uint32_t sequence,
+                                      std::uint16_t flags = 0) {
+  std::vector<std::byte> b;
+  encode_any(m, FrameMeta{version, sequence, flags}, b);
+  return b;
+}
+
+// Protocol 1.2: one vector for every error class a receiver can detect on one frame (SPEC.md sections 3-7).
+inline void add_protocol_1_2_invalid_frames(std::vector<InvalidFrame>& v, const std::vector<CanonicalFrame>& frames) {
+  const CanonicalFrame& hello = frames[0];
+  const CanonicalFrame& velocities2 = frames[5];  // 06_cycle_velocities: cycle 2, sequence 3
+  const CanonicalFrame& checkpoint = frames[8];   // 09_checkpoint_request: cycle 2, sequence 4
+  const CanonicalFrame& shutdown = frames[11];    // 12_shutdown: cycle 2, sequence 6
+  const Version v10{1, 0};
+
+  // Frame faults, detected on the frame alone.
+  auto b = encoded(shutdown);
+  patch_u16(b, 10, 1);
+  reseal(b);
+  v.push_back({"reserved_header_field", "header bytes 10-11 (reserved) set to 1, checksum recomputed",
+               ErrorCode::kMalformed, b});
+
+  b = encoded(shutdown);
+  b[32 + 2] = std::byte{0x01};
+  reseal(b);
+  v.push_back({"reserved_payload_byte", "SHUTDOWN reserved byte 1 set to 1, checksum recomputed", ErrorCode::kMalformed,
+               b});
+
+  b = encoded(shutdown);
+  b[32] = std::byte{7};
+  reseal(b);
+  v.push_back({"bad_enumeration", "SHUTDOWN reason set to 7 (0, 1, 2 defined), checksum recomputed",
+               ErrorCode::kMalformed, b});
+
+  b = encoded(shutdown);
+  b.resize(b.size() + 4);
+  patch_u32(b, 12, 8);
+  reseal(b);
+  v.push_back({"trailing_bytes", "4 zero bytes appended to a 1.0 SHUTDOWN payload (length 8), checksum recomputed",
+               ErrorCode::kMalformed, b});
+
+  {
+    CheckpointRequest long_tag{2, std::string(256, 'a')};
+    b = encoded(long_tag, v10, 4);
+    b.push_back(std::byte{'a'});
+    patch_u32(b, 12, 4 + 257);
+    patch_u32(b, 32, 257);
+    reseal(b);
+  }
+  v.push_back({"string_over_limit", "CHECKPOINT_REQUEST tag of 257 bytes (limit 256), lengths and checksum fixed",
+               ErrorCode::kMalformed, b});
+
+  b = encoded(checkpoint);
+  patch_u32(b, 32, 20);  // the tag claims 20 bytes; the complete frame carries 11
+  reseal(b);
+  v.push_back({"payload_too_short", "CHECKPOINT_REQUEST tag length set to 20 with 11 bytes present in a complete "
+               "frame (payload-level truncation), checksum recomputed",
+               ErrorCode::kTruncated, b});
+
+  b = encoded(checkpoint);
+  b[32 + 4 + 4] = std::byte{'/'};
+  reseal(b);
+  v.push_back({"checkpoint_tag_character", "CHECKPOINT_REQUEST tag \"ckpt/000002\" (a '/' names a directory), "
+               "checksum recomputed", ErrorCode::kMalformed, b});
+
+  // Session faults: a DEM side running at cycle 1 (after 01, 03, 05), so the next frame has sequence 3.
+  const auto running = after_first_cycle();
+  b = encoded(velocities2);
+  patch_u32(b, 28, 5);
+  reseal(b);
+  v.push_back({"sequence_gap", "06_cycle_velocities with sequence 5 where 3 is due, checksum recomputed",
+               ErrorCode::kSequenceGap, b, true, running});
+
+  b = encoded(velocities2);
+  b[5] = std::byte{1};
+  reseal(b);
+  v.push_back({"version_above_negotiated", "06_cycle_velocities with header version 1.1 in a session of 1.0, "
+               "checksum recomputed", ErrorCode::kUnsupportedVersion, b, true, running});
+
+  b = encoded(velocities2);
+  patch_u16(b, 6, 0x7F00);
+  reseal(b);
+  v.push_back({"unknown_message", "06_cycle_velocities with message type 0x7F00, not flagged optional, checksum "
+               "recomputed", ErrorCode::kUnknownMessage, b, true, running});
+
+  b = encoded(velocities2);
+  patch_u16(b, 6, 0x7F01);
+  patch_u16(b, 8, kFlagOptional);
+  reseal(b);
+  v.push_back({"optional_unknown", "06_cycle_velocities with message type 0x7F01 flagged optional: skipped, the "
+               "session goes on (checksum recomputed)", ErrorCode::kNone, b, true, running, true});
+
+  v.push_back({"unexpected_message", "04_interface_ack (a DEM side's message) received by a running DEM side, "
+               "sequence 3", ErrorCode::kUnexpectedMessage, encoded(frames[3].message, v10, 3), true, running});
+
+  {
+    auto m = std::get<CycleVelocities>(velocities2.message);
+    m.vx.pop_back();
+    m.vy.pop_back();
+    b = encoded(m, v10, 3);
+  }
+  v.push_back({"count_mismatch", "06_cycle_velocities with 5 nodes (the interface has 6)", ErrorCode::kCountMismatch, b,
+               true, running});
+
+  {
+    auto m = std::get<CycleVelocities>(velocities2.message);
+    m.cycle = 3;
+    b = encoded(m, v10, 3);
+  }
+  v.push_back({"cycle_skipped", "CYCLE_VELOCITIES for cycle 3 after cycle 1", ErrorCode::kCycleOrder, b, true,
+               running});
+
+  v.push_back({"control_cycle_order", "SHUTDOWN for cycle 99 after cycle 1 (it must carry the last completed cycle)",
+               ErrorCode::kCycleOrder, encoded(Shutdown{99, ShutdownReason::kComplete}, v10, 3), true, running});
+
+  // Handshake faults: the DEM side's first frame.
+  {
+    auto m = std::get<Hello>(hello.message);
+    m.token.clear();
+    b = encoded(m, v10, 0);
+  }
+  v.push_back({"hello_empty_token", "01_hello with the empty token", ErrorCode::kBadToken, b, true, {}});
+
+  b = encoded(hello);
+  b.resize(kHeaderBytes);
+  patch_u32(b, 12, kMaxHandshakePayloadBytes + 1);
+  v.push_back({"hello_over_handshake_limit", "01_hello header alone, payload_length 65537 (over the 64 KiB limit "
+               "before the handshake)", ErrorCode::kFrameTooLarge, b, true, {}});
+}
+
+// A frame of a newer minor version: a field appended after those this receiver knows, which it must ignore.
+struct NewerMinorFrame {
+  std::string name;
+  AnyMessage message;  // what a receiver of this implementation's version decodes
+  std::vector<std::byte> bytes;
+};
+
+inline std::vector<NewerMinorFrame> newer_minor_frames() {
+  const Shutdown m{2, ShutdownReason::kComplete};
+  std::vector<std::byte> b;
+  encode_any(m, FrameMeta{{1, 9}, 6, 0}, b);
+  const std::byte appended[8] = {std::byte{0x11}, std::byte{0x22}, std::byte{0x33}, std::byte{0x44},
+                                 std::byte{0x55}, std::byte{0x66}, std::byte{0x77}, std::byte{0x88}};
+  b.insert(b.end(), std::begin(appended), std::end(appended));
+  patch_u32(b, 12, 4 + 8);
+  reseal(b);
+  return {{"shutdown_1_9_appended_field", m, b}};
 }
 
 inline std::vector<InvalidFrame> invalid_frames() {
@@ -170,6 +347,7 @@ inline std::vector<InvalidFrame> invalid_frames() {
   reseal(b);
   v.push_back({"segment_index_out_of_range", "segment 0 node a set to 99 (6 nodes), checksum recomputed",
                ErrorCode::kMalformed, b});
+  add_protocol_1_2_invalid_frames(v, frames);
   return v;
 }
 

@@ -37,8 +37,25 @@ int main(int argc, char** argv) {
   }
   for (const auto& c : vectors::invalid_frames()) {
     write_file(out / "invalid" / (c.name + ".bin"), c.bytes.data(), c.bytes.size());
-    const std::string text = fmt::format("expect: {}\nmutation: {}\n", error_code_name(c.expected), c.what);
+    std::string text = fmt::format("expect: {}\nmutation: {}\n", c.skipped ? "skipped" : error_code_name(c.expected),
+                                   c.what);
+    if (c.in_session) {
+      // The receiver that sees the fault: a DEM side that has received (and answered) these valid vectors.
+      text += "receiver: dem\nafter:";
+      for (const auto& name : c.after) text += " " + name;
+      text += "\n";
+    }
     write_file(out / "invalid" / (c.name + ".txt"), text.data(), text.size());
+  }
+  fs::create_directories(out / "newer_minor");
+  for (const auto& c : vectors::newer_minor_frames()) {
+    write_file(out / "newer_minor" / (c.name + ".bin"), c.bytes.data(), c.bytes.size());
+    std::vector<std::byte> known;
+    encode_any(c.message, FrameMeta{}, known);
+    const std::string text =
+        describe_frame(c.bytes) + fmt::format("# then {} bytes appended by the newer minor version (ignored)\n",
+                                              c.bytes.size() - known.size());
+    write_file(out / "newer_minor" / (c.name + ".txt"), text.data(), text.size());
   }
   return 0;
 }

@@ -205,6 +205,16 @@ TEST(ProtocolCodec, RejectBadCheckpointTags) {
   }
 }
 
+TEST(ProtocolCodec, SnapshotTagsAreLabelsWithoutTheCheckpointFileNameRule) {
+  // SPEC.md 5.9: a snapshot's tag names no file, so what a checkpoint tag may not hold is fine here.
+  for (const char* tag : {"", "../etc", "a/b", "..", "sp ace", "settlement 5 mm"}) {
+    std::vector<std::byte> out;
+    encode_frame(SnapshotRequest{3, tag}, {}, out);
+    const auto decoded = decode_frame<SnapshotRequest>(out);
+    EXPECT_EQ(decoded.tag, tag);
+  }
+}
+
 TEST(ProtocolCodec, TrailingBytesSkippedOnlyFromANewerMinorVersion) {
   auto m = velocities(2);
   std::vector<std::byte> b;

@@ -5,9 +5,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
 #include <sstream>
 
 #include "canonical_messages.hpp"
+#include "demfdm/protocol/dem_session.hpp"
 #include "demfdm/protocol/protocol_error.hpp"
 
 namespace fs = std::filesystem;
@@ -31,6 +36,76 @@ std::string read_text(const fs::path& p) {
 }
 
 const fs::path kVectors = DEMFDM_VECTORS_DIR;
+
+// The twin's `after:` line (a session vector), or nothing (a frame checked alone).
+std::optional<std::vector<std::string>> session_prefix(const std::string& twin) {
+  const auto at = twin.find("\nafter:");
+  if (at == std::string::npos) return std::nullopt;
+  std::istringstream names(twin.substr(at + 7, twin.find('\n', at + 1) - at - 7));
+  std::vector<std::string> out;
+  for (std::string name; names >> name;) out.push_back(name);
+  return out;
+}
+
+// Hands out scripted frames as a stream transport would (the header checked against the limit in force
+// before anything else), then reports the peer gone; what is sent is dropped.
+class ScriptedTransport final : public Transport {
+ public:
+  explicit ScriptedTransport(std::vector<std::vector<std::byte>> frames) : frames_(std::move(frames)) {}
+  void send_frame(std::span<const std::byte>) override {}
+  void receive_frame(std::vector<std::byte>& frame, std::chrono::milliseconds) override {
+    if (next_ == frames_.size()) throw ProtocolError(ErrorCode::kPeerClosed, "script ended");
+    const auto& f = frames_[next_++];
+    if (f.size() < kHeaderBytes) throw ProtocolError(ErrorCode::kTruncated, "scripted frame shorter than a header");
+    (void)decode_frame_header(std::span<const std::byte, kHeaderBytes>(f.data(), kHeaderBytes), max_payload_);
+    frame = f;
+  }
+  void set_max_payload(std::uint32_t bytes) override { max_payload_ = bytes; }
+  std::uint32_t max_payload() const override { return max_payload_; }
+  void close() override {}
+  std::string describe() const override { return "scripted frames"; }
+
+ private:
+  std::vector<std::vector<std::byte>> frames_;
+  std::size_t next_ = 0;
+  std::uint32_t max_payload_ = kMaxPayloadBytes;
+};
+
+// A DEM side that answers every request with zero loads.
+class ZeroLoadDem final : public DemSessionHandler {
+ public:
+  std::uint64_t supported_capabilities() const override { return capability::kAllKnown; }
+  InterfaceAck define_interface(const InterfaceDefinition& d, std::uint64_t) override {
+    segments_ = d.segment_count();
+    return InterfaceAck{0, 0, 1, 1.0e-3};
+  }
+  void run_cycle(const CycleVelocities& in, CycleForces& out) override {
+    out.cycle = in.cycle;
+    out.fx.assign(segments_, 0.0);
+    out.fy.assign(segments_, 0.0);
+    out.moment.assign(segments_, 0.0);
+  }
+  CheckpointAck write_checkpoint(const CheckpointRequest& r) override { return CheckpointAck{r.cycle, true, "kept"}; }
+  void write_snapshot(const SnapshotRequest&) override {}
+  void finish(ShutdownReason) override {}
+
+ private:
+  std::size_t segments_ = 0;
+};
+
+// Runs the DEM side's session over `script`; the error it ends with, or kNone after an orderly SHUTDOWN.
+ErrorCode serve_script(std::vector<std::vector<std::byte>> script) {
+  Channel channel(std::make_unique<ScriptedTransport>(std::move(script)), std::chrono::milliseconds(1000));
+  ZeroLoadDem handler;
+  DemHandshakePolicy policy;
+  policy.token = std::get<Hello>(vectors::canonical_frames()[0].message).token;
+  try {
+    (void)serve_dem_session(channel, handler, policy);
+  } catch (const ProtocolError& e) {
+    return e.code();
+  }
+  return ErrorCode::kNone;
+}
 
 }  // namespace
 
@@ -77,6 +152,17 @@ TEST(ProtocolVectors, InvalidVectorsAreRejectedWithTheNamedError) {
     const auto bytes = read_bytes(entry.path());
     const std::string twin = read_text(fs::path(entry.path()).replace_extension(".txt"));
     const std::string expected = twin.substr(8, twin.find('\n') - 8);  // "expect: NAME"
+    ++checked;
+    if (const auto after = session_prefix(twin)) {
+      // A session fault: the DEM side's session code, after the named frames, must report it (or skip).
+      std::vector<std::vector<std::byte>> script;
+      for (const auto& name : *after) script.push_back(read_bytes(kVectors / "valid" / (name + ".bin")));
+      script.push_back(bytes);
+      const ErrorCode got = serve_script(std::move(script));
+      const std::string got_name = got == ErrorCode::kPeerClosed ? "skipped" : std::string(error_code_name(got));
+      EXPECT_EQ(got_name, expected) << entry.path().filename();
+      continue;
+    }
     try {
       const FrameView view = open_frame(bytes);
       (void)decode_any(view);
@@ -84,7 +170,29 @@ TEST(ProtocolVectors, InvalidVectorsAreRejectedWithTheNamedError) {
     } catch (const ProtocolError& e) {
       EXPECT_EQ(error_code_name(e.code()), expected) << entry.path().filename() << ": " << e.what();
     }
-    ++checked;
   }
   EXPECT_EQ(checked, static_cast<int>(vectors::invalid_frames().size()));
+}
+
+TEST(ProtocolVectors, TheCanonicalFdmFramesAreOneSessionADemSideServesToItsEnd) {
+  // The premise of the session vectors: the FDM side's valid vectors, in order, are a conforming session.
+  std::vector<std::vector<std::byte>> script;
+  for (const auto& name : vectors::canonical_fdm_session()) script.push_back(read_bytes(kVectors / "valid" / (name + ".bin")));
+  EXPECT_EQ(serve_script(std::move(script)), ErrorCode::kNone);
+}
+
+TEST(ProtocolVectors, NewerMinorFramesDecodeAndTheirAppendedFieldIsIgnored) {
+  int checked = 0;
+  for (const auto& c : vectors::newer_minor_frames()) {
+    const auto bytes = read_bytes(kVectors / "newer_minor" / (c.name + ".bin"));
+    EXPECT_EQ(bytes, c.bytes) << c.name;
+    const FrameView view = open_frame(bytes);
+    ASSERT_GT(view.header.version_minor, kProtocolVersion.minor) << c.name;
+    EXPECT_TRUE(decode_any(view) == c.message) << c.name;
+    // The same bytes from a frame of this receiver's own minor version are trailing garbage.
+    Version same_minor{view.header.version_major, view.header.version_minor};
+    EXPECT_THROW((void)decode_any(view, same_minor), ProtocolError) << c.name;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
 }

@@ -15,12 +15,19 @@ namespace demfdm::protocol {
 class PeerReportedError : public ProtocolError {
  public:
   PeerReportedError(ErrorCode peer_code, std::string peer_text, std::uint64_t cycle)
-      : ProtocolError(ErrorCode::kPeerFailure,
-                      "peer reported " + std::string(error_code_name(peer_code)) + ": " + peer_text, cycle),
+      : ProtocolError(ErrorCode::kPeerFailure, describe(peer_code, peer_text), cycle),
         peer_code_(peer_code) {}
   ErrorCode peer_code() const noexcept { return peer_code_; }
 
  private:
+  // A code this side does not know (a newer peer's) is named by its number (SPEC.md section 7).
+  static std::string describe(ErrorCode code, const std::string& text) {
+    const std::string_view name = error_code_name(code);
+    const std::string what = name == "unknown_error_code"
+                                 ? "error code " + std::to_string(static_cast<std::uint32_t>(code))
+                                 : std::string(name);
+    return "peer reported " + what + ": " + text;
+  }
   ErrorCode peer_code_;
 };
 
@@ -42,6 +49,9 @@ ChannelTraffic operator-(const ChannelTraffic& later, const ChannelTraffic& earl
 // version, the I/O timeout, the reception rules of SPEC.md section 3 (checksum, sequence, version,
 // optional unknown types skipped, unknown required types refused, ERROR frames raised as
 // PeerReportedError). Message semantics and state machines live with the callers (servers, mocks, kit).
+//
+// Until the handshake is done (mark_negotiated) the channel accepts payloads of at most
+// kMaxHandshakePayloadBytes and waits at most the handshake timeout (by default the I/O timeout) per frame.
 class Channel {
  public:
   Channel(std::unique_ptr<Transport> transport, std::chrono::milliseconds io_timeout);
@@ -74,6 +84,15 @@ class Channel {
   // Best effort: sends an ERROR frame if the connection still takes it; never throws.
   void try_send_error(ErrorCode code, std::uint64_t cycle, const std::string& text) noexcept;
 
+  // How long a receive waits before the handshake is complete: a listener keeps this short, so a connection
+  // that stalls the handshake is dropped soon and the listener can wait for its real peer.
+  void set_handshake_timeout(std::chrono::milliseconds t) { handshake_timeout_ = t; }
+  // True once a version was agreed (mark_negotiated): the peer presented the token and is the session's.
+  bool negotiated() const { return negotiated_; }
+  // True when receiving failed because the link broke (the peer closed, reset, or ended a frame midway): no
+  // ERROR frame can reach the peer then. A complete frame whose payload is too short is not such a failure.
+  bool link_lost() const { return link_lost_; }
+
   void set_version(Version v) { version_ = v; }
   Version version() const { return version_; }
   // Sequence number the next received frame must carry / the next sent frame will carry.
@@ -91,8 +110,11 @@ class Channel {
  private:
   std::unique_ptr<Transport> transport_;
   std::chrono::milliseconds io_timeout_;
+  std::chrono::milliseconds handshake_timeout_;
+  std::uint32_t session_max_payload_;  // the transport's own limit, restored by mark_negotiated
   Version version_ = kProtocolVersion;
   bool negotiated_ = false;
+  bool link_lost_ = false;
   std::uint32_t send_sequence_ = 0;
   std::uint32_t receive_sequence_ = 0;
   ChannelTraffic traffic_;

@@ -46,7 +46,7 @@ struct FrameView {
 FrameView open_frame(std::span<const std::byte> frame, std::uint32_t max_payload = kMaxPayloadBytes);
 
 // Decoders fill `out` (reusing its vectors). `own` is the receiver's protocol version: trailing bytes after
-// the known fields are skipped only when the frame's minor version is newer than `own` (SPEC.md 3, rule 9).
+// the known fields are skipped only when the frame's minor version is newer than `own` (SPEC.md 3, rule 8.3).
 // The frame's message type must match the struct (kInternal otherwise: a caller bug).
 void decode_payload(const FrameView& f, Hello& out, Version own = kProtocolVersion);
 void decode_payload(const FrameView& f, Welcome& out, Version own = kProtocolVersion);

@@ -48,7 +48,7 @@ class FdmSessionHandler {
 struct FdmSessionOptions {
   std::string token;
   std::string software;
-  Version min_version = kProtocolVersion;
+  Version min_version = kMinProtocolVersion;
   Version max_version = kProtocolVersion;
 };
 

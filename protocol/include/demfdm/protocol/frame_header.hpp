@@ -20,6 +20,9 @@ namespace demfdm::protocol {
 //   28     4    sequence         per-direction frame counter, 0 for the first frame a side sends
 inline constexpr std::size_t kHeaderBytes = 32;
 inline constexpr std::uint32_t kMaxPayloadBytes = 16u * 1024u * 1024u;
+// Largest payload a receiver accepts before the handshake is complete (SPEC.md section 2.1): HELLO, WELCOME
+// and ERROR need at most 4.2 KiB, and an unauthenticated peer must not make the receiver allocate more.
+inline constexpr std::uint32_t kMaxHandshakePayloadBytes = 64u * 1024u;
 inline constexpr std::array<std::byte, 4> kMagic = {std::byte{'D'}, std::byte{'M'}, std::byte{'F'},
                                                     std::byte{'D'}};
 inline constexpr std::uint16_t kFlagOptional = 0x0001;

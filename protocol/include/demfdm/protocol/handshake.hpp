@@ -2,11 +2,15 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "demfdm/protocol/channel.hpp"
 #include "demfdm/protocol/messages.hpp"
 
 namespace demfdm::protocol {
+
+// Compares two session tokens in time that depends on their lengths only, not on where they differ.
+bool tokens_equal(std::string_view a, std::string_view b) noexcept;
 
 // The highest version inside both ranges (SPEC.md section 4), or none.
 std::optional<Version> choose_version(Version our_min, Version our_max, Version their_min, Version their_max);
@@ -14,7 +18,7 @@ std::optional<Version> choose_version(Version our_min, Version our_max, Version 
 // What a DEM side accepts in a handshake.
 struct DemHandshakePolicy {
   std::string token;
-  Version min_version = kProtocolVersion;
+  Version min_version = kMinProtocolVersion;
   Version max_version = kProtocolVersion;
   std::uint64_t supported_capabilities = 0;
   std::string software;

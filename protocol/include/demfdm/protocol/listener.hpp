@@ -24,7 +24,16 @@ class Listener {
 
   // Waits for exactly one peer, then stops listening (a Unix socket file is removed at that point; a
   // second peer is refused). Throws ProtocolError kTimeout if no peer came within `timeout`. Call once.
-  virtual std::unique_ptr<Transport> accept(std::chrono::milliseconds timeout) = 0;
+  std::unique_ptr<Transport> accept(std::chrono::milliseconds timeout) {
+    auto transport = accept_connection(timeout);
+    close();
+    return transport;
+  }
+
+  // Waits for the next connection and keeps listening, so a caller that finds the connection is not its
+  // peer (it fails or stalls the handshake) can close it and accept another. Throws ProtocolError kTimeout
+  // if none came within `timeout`. A transport without connections (MPI) hands out its one transport once.
+  virtual std::unique_ptr<Transport> accept_connection(std::chrono::milliseconds timeout) = 0;
 
   // Stops listening without a peer (also done by the destructor); removes a Unix socket file.
   virtual void close() = 0;

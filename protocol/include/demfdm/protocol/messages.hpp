@@ -15,7 +15,10 @@ struct Version {
   std::uint8_t minor = 0;
   friend constexpr auto operator<=>(const Version&, const Version&) = default;
 };
-inline constexpr Version kProtocolVersion{1, 0};
+// The newest version this implementation speaks, and the oldest it still negotiates (SPEC.md section 4:
+// every minor version of the major; 1.1 and 1.2 changed no layout, only receivers' rules).
+inline constexpr Version kProtocolVersion{1, 2};
+inline constexpr Version kMinProtocolVersion{1, 0};
 
 enum class MessageType : std::uint16_t {
   kHello = 0x0001,
@@ -68,7 +71,7 @@ inline constexpr std::uint32_t kMaxErrorText = 4096;
 struct Hello {
   static constexpr MessageType kType = MessageType::kHello;
   Role role = Role::kFdm;
-  Version min_version = kProtocolVersion;
+  Version min_version = kMinProtocolVersion;
   Version max_version = kProtocolVersion;
   std::uint64_t capabilities = 0;
   std::uint64_t scenario_hash = 0;

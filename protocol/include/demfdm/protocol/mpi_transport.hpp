@@ -31,6 +31,8 @@ class MpiTransport final : public Transport {
 
   void send_frame(std::span<const std::byte> frame) override;
   void receive_frame(std::vector<std::byte>& frame, std::chrono::milliseconds timeout) override;
+  void set_max_payload(std::uint32_t bytes) override;
+  std::uint32_t max_payload() const override;
   void close() override;
   std::string describe() const override;
 

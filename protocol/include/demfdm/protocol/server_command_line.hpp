@@ -37,8 +37,10 @@ class UsageError : public std::runtime_error {
 
 void add_server_options(CLI::App& app, ServerOptions& options);
 
-// Reads a session token: the file's first line, surrounding whitespace removed, at most 256 bytes.
-// Empty `path` gives the empty token. Throws UsageError naming the file.
+// Reads a session token (SPEC.md section 4): the file's first line, surrounding blanks removed, 1 to 256
+// bytes. The file must be a regular file that group and others cannot access. Throws UsageError naming the
+// file (and its mode) when it is missing, not a regular file, accessible to others, or holds no token; an
+// empty `path` (no --token-file) is a UsageError too: the empty token is never valid.
 std::string read_token(const std::string& path);
 
 // Creates --out DIR (and parents) if missing; throws UsageError naming the directory when it cannot.

@@ -48,6 +48,12 @@ class Transport {
   // (so an ERROR frame can be sent).
   virtual void receive_frame(std::vector<std::byte>& frame, std::chrono::milliseconds timeout) = 0;
 
+  // The largest payload receive_frame accepts from now on (a header declaring more is kFrameTooLarge before
+  // anything is allocated); starts at TransportOptions::max_payload. The channel lowers it until the
+  // handshake is done (SPEC.md section 2.1), so an unauthenticated peer cannot make the receiver allocate.
+  virtual void set_max_payload(std::uint32_t bytes) = 0;
+  virtual std::uint32_t max_payload() const = 0;
+
   // Closes the connection; the peer's next receive_frame sees kPeerClosed. Idempotent; the destructor closes.
   virtual void close() = 0;
 
