@@ -2,6 +2,7 @@
 // readable twin matches; every invalid vector is rejected with the error its twin names.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -13,6 +14,7 @@
 
 #include "canonical_messages.hpp"
 #include "demfdm/protocol/dem_session.hpp"
+#include "demfdm/protocol/handshake.hpp"
 #include "demfdm/protocol/protocol_error.hpp"
 
 namespace fs = std::filesystem;
@@ -51,8 +53,12 @@ std::optional<std::vector<std::string>> session_prefix(const std::string& twin) 
 // before anything else), then reports the peer gone; what is sent is dropped.
 class ScriptedTransport final : public Transport {
  public:
-  explicit ScriptedTransport(std::vector<std::vector<std::byte>> frames) : frames_(std::move(frames)) {}
-  void send_frame(std::span<const std::byte>) override {}
+  explicit ScriptedTransport(std::vector<std::vector<std::byte>> frames,
+                             std::vector<std::vector<std::byte>>* sent = nullptr)
+      : frames_(std::move(frames)), sent_(sent) {}
+  void send_frame(std::span<const std::byte> frame) override {
+    if (sent_) sent_->emplace_back(frame.begin(), frame.end());
+  }
   void receive_frame(std::vector<std::byte>& frame, std::chrono::milliseconds) override {
     if (next_ == frames_.size()) throw ProtocolError(ErrorCode::kPeerClosed, "script ended");
     const auto& f = frames_[next_++];
@@ -67,6 +73,7 @@ class ScriptedTransport final : public Transport {
 
  private:
   std::vector<std::vector<std::byte>> frames_;
+  std::vector<std::vector<std::byte>>* sent_;
   std::size_t next_ = 0;
   std::uint32_t max_payload_ = kMaxPayloadBytes;
 };
@@ -94,8 +101,10 @@ class ZeroLoadDem final : public DemSessionHandler {
 };
 
 // Runs the DEM side's session over `script`; the error it ends with, or kNone after an orderly SHUTDOWN.
-ErrorCode serve_script(std::vector<std::vector<std::byte>> script) {
-  Channel channel(std::make_unique<ScriptedTransport>(std::move(script)), std::chrono::milliseconds(1000));
+// What the DEM side sent goes to `sent` when given.
+ErrorCode serve_script(std::vector<std::vector<std::byte>> script,
+                       std::vector<std::vector<std::byte>>* sent = nullptr) {
+  Channel channel(std::make_unique<ScriptedTransport>(std::move(script), sent), std::chrono::milliseconds(1000));
   ZeroLoadDem handler;
   DemHandshakePolicy policy;
   policy.token = std::get<Hello>(vectors::canonical_frames()[0].message).token;
@@ -195,4 +204,58 @@ TEST(ProtocolVectors, NewerMinorFramesDecodeAndTheirAppendedFieldIsIgnored) {
     ++checked;
   }
   EXPECT_GT(checked, 0);
+}
+
+TEST(ProtocolHandshake, ADemSideOfThisVersionNegotiatesWithOlderAndNewerMinorVersions) {
+  // SPEC.md section 4: the highest version in both ranges. A 1.0 or 1.1 peer gets its own version; a newer
+  // peer of the same major gets ours.
+  const Hello canonical = std::get<Hello>(vectors::canonical_frames()[0].message);
+  for (const std::uint8_t their_max : {0, 1, 2, 9}) {
+    Hello hello = canonical;
+    hello.max_version = {1, their_max};
+    std::vector<std::byte> hello_frame, shutdown_frame;
+    encode_frame(hello, FrameMeta{hello.max_version, 0, 0}, hello_frame);
+    const Version chosen{1, std::min(their_max, kProtocolVersion.minor)};
+    // The interface and a SHUTDOWN at cycle 0, in the chosen version.
+    std::vector<std::byte> interface_frame;
+    encode_any(vectors::canonical_frames()[2].message, FrameMeta{chosen, 1, 0}, interface_frame);
+    encode_frame(Shutdown{0, ShutdownReason::kComplete}, FrameMeta{chosen, 2, 0}, shutdown_frame);
+    std::vector<std::vector<std::byte>> sent;
+    EXPECT_EQ(serve_script({hello_frame, interface_frame, shutdown_frame}, &sent), ErrorCode::kNone) << int(their_max);
+    ASSERT_FALSE(sent.empty());
+    const auto welcome = decode_frame<Welcome>(sent.front());
+    EXPECT_EQ(welcome.version, chosen) << int(their_max);
+    for (const auto& frame : sent) EXPECT_EQ(open_frame(frame).header.version_minor, chosen.minor);
+  }
+}
+
+TEST(ProtocolHandshake, AnFdmSideOfThisVersionAcceptsTheChoiceOfAVersion10DemSide) {
+  const auto welcome_frame = read_bytes(kVectors / "valid" / "02_welcome.bin");  // chooses 1.0
+  Channel channel(std::make_unique<ScriptedTransport>(std::vector<std::vector<std::byte>>{welcome_frame}),
+                  std::chrono::milliseconds(1000));
+  Hello hello = std::get<Hello>(vectors::canonical_frames()[0].message);
+  hello.min_version = kMinProtocolVersion;
+  hello.max_version = kProtocolVersion;
+  const Welcome welcome = initiate_handshake(channel, hello);
+  EXPECT_EQ(welcome.version, (Version{1, 0}));
+  EXPECT_EQ(channel.version(), (Version{1, 0}));
+  EXPECT_TRUE(channel.negotiated());
+}
+
+TEST(ProtocolHandshake, TokensCompareEqualOnlyWhenIdentical) {
+  EXPECT_TRUE(tokens_equal("3f9a1c2e", "3f9a1c2e"));
+  EXPECT_FALSE(tokens_equal("3f9a1c2e", "3f9a1c2f"));
+  EXPECT_FALSE(tokens_equal("3f9a1c2e", "3f9a1c2"));   // a prefix
+  EXPECT_FALSE(tokens_equal("3f9a1c2", "3f9a1c2e"));
+  EXPECT_FALSE(tokens_equal("", "x"));
+  EXPECT_FALSE(tokens_equal(std::string("a\0", 2), "a"));  // a NUL byte is part of the token
+}
+
+TEST(ProtocolHandshake, ChannelAcceptsOnly64KiBBeforeTheHandshakeAndTheFullLimitAfter) {
+  auto transport = std::make_unique<ScriptedTransport>(std::vector<std::vector<std::byte>>{});
+  ScriptedTransport& t = *transport;
+  Channel channel(std::move(transport), std::chrono::milliseconds(1000));
+  EXPECT_EQ(t.max_payload(), kMaxHandshakePayloadBytes);
+  mark_negotiated(channel, Version{1, 0});
+  EXPECT_EQ(t.max_payload(), kMaxPayloadBytes);
 }

@@ -78,7 +78,11 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 //     peer and an `error:` line to stderr);
 //   2 a usage error (UsageError, before or while connecting);
 //   3 a protocol or peer fault (ProtocolError: report_protocol_failure).
-// The channel is opened by open_channel(options, open_transport).
+// The channel is opened by open_channel(options, open_transport), except for --listen on tcp:// or unix://:
+// then connections are accepted until one completes the handshake (each gets min(io-timeout, 5 s) for its
+// handshake frame; one that fails or stalls it is answered with ERROR, closed, and reported by a `warning:`
+// line), within the I/O timeout from the start of listening (SPEC.md section 4, "Listening side"). So
+// `session` must start with the handshake and do nothing before it that it could not do again.
 int run_server_session(const ServerOptions& options, const std::function<void(Channel&)>& session,
                        const TransportOpener& open_transport = {});
 
