@@ -39,7 +39,8 @@ endforeach()
 # checks that end in order: both ranks must exit 0 for mpiexec to succeed).
 # Both ranks present one token (SPEC.md section 4: the empty token is never valid), from a file only its
 # owner may read.
-set(demfdm_conformance_mpi_token ${CMAKE_CURRENT_BINARY_DIR}/mpi_session.token)
+# (A cache variable: the function is also called from other folders.)
+set(demfdm_conformance_mpi_token ${CMAKE_CURRENT_BINARY_DIR}/mpi_session.token CACHE INTERNAL "")
 file(WRITE ${demfdm_conformance_mpi_token} "conformance-mpi-token\n")
 file(CHMOD ${demfdm_conformance_mpi_token} PERMISSIONS OWNER_READ OWNER_WRITE)
 function(demfdm_add_mpi_conformance_test name role check)
