@@ -37,8 +37,10 @@ class UsageError : public std::runtime_error {
 
 void add_server_options(CLI::App& app, ServerOptions& options);
 
-// Reads a session token: the file's first line, surrounding whitespace removed, at most 256 bytes.
-// Empty `path` gives the empty token. Throws UsageError naming the file.
+// Reads a session token (SPEC.md section 4): the file's first line, surrounding blanks removed, 1 to 256
+// bytes. The file must be a regular file that group and others cannot access. Throws UsageError naming the
+// file (and its mode) when it is missing, not a regular file, accessible to others, or holds no token; an
+// empty `path` (no --token-file) is a UsageError too: the empty token is never valid.
 std::string read_token(const std::string& path);
 
 // Creates --out DIR (and parents) if missing; throws UsageError naming the directory when it cannot.
@@ -76,7 +78,11 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 //     peer and an `error:` line to stderr);
 //   2 a usage error (UsageError, before or while connecting);
 //   3 a protocol or peer fault (ProtocolError: report_protocol_failure).
-// The channel is opened by open_channel(options, open_transport).
+// The channel is opened by open_channel(options, open_transport), except for --listen on tcp:// or unix://:
+// then connections are accepted until one completes the handshake (each gets min(io-timeout, 5 s) for its
+// handshake frame; one that fails or stalls it is answered with ERROR, closed, and reported by a `warning:`
+// line), within the I/O timeout from the start of listening (SPEC.md section 4, "Listening side"). So
+// `session` must start with the handshake and do nothing before it that it could not do again.
 int run_server_session(const ServerOptions& options, const std::function<void(Channel&)>& session,
                        const TransportOpener& open_transport = {});
 
