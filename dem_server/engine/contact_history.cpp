@@ -6,8 +6,17 @@
 namespace demfdm::dem {
 
 void WallContactList::clear() {
-  for (auto* v : {&ball, &feature}) v->clear();
-  for (auto* v : {&shear_force, &rolling_moment, &normal_force, &overlap, &point_x, &point_y, &normal_x, &normal_y}) v->clear();
+  for_each_column(*this, [](auto& column) { column.clear(); });
+}
+
+void WallContactList::keep_entries(const std::vector<char>& keep) {
+  for_each_column(*this, [&keep](auto& column) {
+    std::size_t kept = 0;
+    for (std::size_t c = 0; c < column.size(); ++c) {
+      if (keep[c]) column[kept++] = column[c];
+    }
+    column.resize(kept);
+  });
 }
 
 namespace {

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "demfdm/dem/ball_contact_kernel.hpp"
+#include "demfdm/dem/contact_law.hpp"
 #include "demfdm/dem/critical_timestep.hpp"
 #include "demfdm/dem/instability_error.hpp"
 #include "demfdm/dem/motion_integrator.hpp"
@@ -87,22 +88,13 @@ void Model::remove_balls(const std::vector<char>& keep) {
     history_pending_ = true;
   }
   permute_balls(balls_, order);
-  WallContactList kept;
+  std::vector<char> contact_kept(wall_contacts_.size(), 0);
   for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
     const std::uint32_t b = new_index[wall_contacts_.ball[c]];
-    if (b == 0xffffffffu) continue;
-    kept.ball.push_back(b);
-    kept.feature.push_back(wall_contacts_.feature[c]);
-    kept.shear_force.push_back(wall_contacts_.shear_force[c]);
-    kept.rolling_moment.push_back(wall_contacts_.rolling_moment[c]);
-    kept.normal_force.push_back(wall_contacts_.normal_force[c]);
-    kept.overlap.push_back(wall_contacts_.overlap[c]);
-    kept.point_x.push_back(wall_contacts_.point_x[c]);
-    kept.point_y.push_back(wall_contacts_.point_y[c]);
-    kept.normal_x.push_back(wall_contacts_.normal_x[c]);
-    kept.normal_y.push_back(wall_contacts_.normal_y[c]);
+    contact_kept[c] = b != 0xffffffffu;
+    wall_contacts_.ball[c] = b;
   }
-  wall_contacts_ = std::move(kept);
+  wall_contacts_.keep_entries(contact_kept);
   needs_rebuild_ = true;
   reset_energy_reference();
 }
@@ -138,23 +130,14 @@ void Model::remove_wall(std::size_t group) {
       segment_map[s] = walls_.group[s] == group ? 0xffffffffu : next_segment++;
     }
   }
-  WallContactList kept;
+  std::vector<char> contact_kept(wall_contacts_.size(), 0);
   for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
     const std::uint32_t f = wall_contacts_.feature[c];
     const std::uint32_t mapped = (f & 1u) ? node_map[f >> 1] : segment_map[f >> 1];
-    if (mapped == 0xffffffffu) continue;
-    kept.ball.push_back(wall_contacts_.ball[c]);
-    kept.feature.push_back((mapped << 1) | (f & 1u));
-    kept.shear_force.push_back(wall_contacts_.shear_force[c]);
-    kept.rolling_moment.push_back(wall_contacts_.rolling_moment[c]);
-    kept.normal_force.push_back(wall_contacts_.normal_force[c]);
-    kept.overlap.push_back(wall_contacts_.overlap[c]);
-    kept.point_x.push_back(wall_contacts_.point_x[c]);
-    kept.point_y.push_back(wall_contacts_.point_y[c]);
-    kept.normal_x.push_back(wall_contacts_.normal_x[c]);
-    kept.normal_y.push_back(wall_contacts_.normal_y[c]);
+    contact_kept[c] = mapped != 0xffffffffu;
+    wall_contacts_.feature[c] = (mapped << 1) | (f & 1u);
   }
-  wall_contacts_ = std::move(kept);
+  wall_contacts_.keep_entries(contact_kept);
   remove_wall_group(walls_, group);
   needs_rebuild_ = true;
   reset_energy_reference();
@@ -305,8 +288,8 @@ double Model::cycle(double requested_dt) {
   const double ball_worst = contact.worst_overlap_ratio;
   const std::uint32_t worst_i = contact.worst_first, worst_j = contact.worst_second;
   ContactPassResult wall;
-  wall_contact_forces(balls_, walls_, list_, wall_parameters_, wall_contacts_, wall_contacts_scratch_, dt, features,
-                      wall);
+  wall_contact_forces(balls_, walls_, list_, wall_parameters_, wall_contacts_, wall_contacts_scratch_, wall_scratch_,
+                      dt, features, wall);
   std::swap(wall_contacts_, wall_contacts_scratch_);
   measure_wall_groups();
 
@@ -435,11 +418,8 @@ EnergyState Model::energy_state() const {
       const double overlap = balls_.radius[i] + balls_.radius[j] - d;
       if (overlap <= 0.0) continue;
       const PairParameters& pp = pair_table_.at(balls_.material[i], balls_.material[j]);
-      e.strain += 0.5 * pp.kn * overlap * overlap;
-      if (pp.ks > 0.0) e.strain += history_.shear_force[p] * history_.shear_force[p] / (2.0 * pp.ks);
-      const double rbar = balls_.radius[i] * balls_.radius[j] / (balls_.radius[i] + balls_.radius[j]);
-      const double kr = pp.ks * rbar * rbar;
-      if (kr > 0.0) e.strain += history_.rolling_moment[p] * history_.rolling_moment[p] / (2.0 * kr);
+      const double rbar = rolling_radius(balls_.radius[i], balls_.radius[j], balls_.radius[i] + balls_.radius[j]);
+      add_contact_strain_energy(e.strain, pp, overlap, history_.shear_force[p], rbar, history_.rolling_moment[p]);
     }
   }
   for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
@@ -461,11 +441,9 @@ EnergyState Model::energy_state() const {
       py = ay + t * ey;
     }
     const double overlap = std::max(0.0, balls_.radius[b] - std::hypot(balls_.x[b] - px, balls_.y[b] - py));
-    e.strain += 0.5 * pp.kn * overlap * overlap;
-    if (pp.ks > 0.0) e.strain += wall_contacts_.shear_force[c] * wall_contacts_.shear_force[c] / (2.0 * pp.ks);
-    const double r = balls_.radius[wall_contacts_.ball[c]];
-    const double kr = pp.ks * r * r;
-    if (kr > 0.0) e.strain += wall_contacts_.rolling_moment[c] * wall_contacts_.rolling_moment[c] / (2.0 * kr);
+    // Against a wall the rolling radius is the ball's.
+    add_contact_strain_energy(e.strain, pp, overlap, wall_contacts_.shear_force[c], balls_.radius[b],
+                              wall_contacts_.rolling_moment[c]);
   }
   return e;
 }
@@ -481,11 +459,11 @@ ContactReport Model::contacts() const {
       if (overlap <= 0.0) continue;
       const PairParameters& pp = pair_table_.at(balls_.material[i], balls_.material[j]);
       const double nx = dx / d, ny = dy / d;
-      double fn = pp.kn * overlap;
+      double fn = normal_elastic_force(pp, overlap);
       if (settings_.features.viscous) {
         const double mstar = 1.0 / (balls_.inv_mass[i] + balls_.inv_mass[j]);
         const double vn = (balls_.vx[j] - balls_.vx[i]) * nx + (balls_.vy[j] - balls_.vy[i]) * ny;
-        fn -= (2.0 * pp.beta_n * std::sqrt(pp.kn * mstar) + pp.gamma_n * mstar) * vn;
+        fn -= normal_damping_coefficient(pp, mstar) * vn;
       }
       const double ci = balls_.radius[i] - 0.5 * overlap;
       out.first.push_back(i);
@@ -532,8 +510,9 @@ double Model::unbalanced_force_ratio() {
   std::fill(balls_.fy.begin(), balls_.fy.end(), 0.0);
   std::fill(balls_.moment.begin(), balls_.moment.end(), 0.0);
   ball_contact_forces(balls_, list_, history_, pair_table_, 0.0, features, contact);
-  WallContactList scratch;
-  wall_contact_forces(balls_, walls_, list_, wall_parameters_, wall_contacts_, scratch, 0.0, features, contact);
+  // The pass's own wall contacts are discarded: the scratch list is overwritten by the next cycle anyway.
+  wall_contact_forces(balls_, walls_, list_, wall_parameters_, wall_contacts_, wall_contacts_scratch_, wall_scratch_,
+                      0.0, features, contact);
   double net_sum = 0.0;
   for (std::size_t i = 0; i < balls_.size(); ++i) {
     net_sum += std::hypot(balls_.fx[i] + balls_.mass[i] * settings_.gravity_x,

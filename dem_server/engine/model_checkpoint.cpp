@@ -124,9 +124,7 @@ void group_io(IO& io, Group& g) {
 
 template <typename IO, typename List>
 void wall_contacts_io(IO& io, List& c) {
-  io.vec(c.ball); io.vec(c.feature); io.vec(c.shear_force); io.vec(c.rolling_moment);
-  io.vec(c.normal_force); io.vec(c.overlap); io.vec(c.point_x); io.vec(c.point_y);
-  io.vec(c.normal_x); io.vec(c.normal_y);
+  WallContactList::for_each_column(c, [&io](auto& column) { io.vec(column); });
 }
 
 template <typename IO, typename List>

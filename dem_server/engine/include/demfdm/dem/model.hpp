@@ -12,6 +12,7 @@
 #include "demfdm/dem/energy_budget.hpp"
 #include "demfdm/dem/model_settings.hpp"
 #include "demfdm/dem/neighbour_list.hpp"
+#include "demfdm/dem/wall_contact_kernel.hpp"
 #include "demfdm/dem/wall_state.hpp"
 
 namespace demfdm::dem {
@@ -109,7 +110,8 @@ class Model {
   WallSystem walls_;
   NeighbourList list_;
   BallPairHistory history_;
-  WallContactList wall_contacts_, wall_contacts_scratch_;
+  WallContactList wall_contacts_, wall_contacts_scratch_;  // this cycle's and the list the next one fills
+  WallContactScratch wall_scratch_;                         // the wall kernel's working space
   HistoryByIds pending_history_;  // histories saved by remove_balls, restored at the next rebuild
   bool history_pending_ = false;
   std::vector<std::uint32_t> index_of_id_;

@@ -1,10 +1,26 @@
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include "demfdm/dem/ball_contact_kernel.hpp"
 #include "demfdm/dem/wall_state.hpp"
 
 namespace demfdm::dem {
+
+// A wall feature one ball touches this cycle, before its force is computed.
+struct WallFeatureContact {
+  std::uint32_t feature;  // 2 s (edge) or 2 v + 1 (vertex)
+  double px, py;          // contact point on the wall
+  double t;               // position along the segment (edges)
+  double distance;        // centre to contact point
+};
+
+// Working space of wall_contact_forces, kept between cycles (its contents mean nothing between calls).
+struct WallContactScratch {
+  std::vector<char> previous_used;           // per previous contact: its history has been handed on
+  std::vector<WallFeatureContact> found;     // the current ball's contacts
+  std::vector<std::uint32_t> vertices_seen;  // the current ball's wall nodes already tested
+};
 
 // Ball–wall contacts with closest-feature logic over the connected segment chain, so a ball crossing a joint
 // feels no force jump and keeps its shear history:
@@ -16,9 +32,11 @@ namespace demfdm::dem {
 // Accumulates on each segment the force the balls exert and its moment about the segment midpoint; an edge
 // contact goes to its segment only, a vertex contact is split evenly over the node's segments.
 // `previous` holds the previous cycle's contacts (ball indices of the current order), `contacts` receives this
-// cycle's.
+// cycle's; `scratch` is working space kept by the caller between cycles so that no cycle allocates. The contact
+// law is contact_law.hpp's, dispatched once per call to the instantiation for `features`.
 void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourList& list,
                          const std::vector<PairParameters>& wall_parameters, const WallContactList& previous,
-                         WallContactList& contacts, double dt, const ContactFeatures& features, ContactPassResult& result);
+                         WallContactList& contacts, WallContactScratch& scratch, double dt,
+                         const ContactFeatures& features, ContactPassResult& result);
 
 }  // namespace demfdm::dem
