@@ -5,10 +5,6 @@
 
 namespace demfdm::dem {
 
-void WallContactList::clear() {
-  for_each_column(*this, [](auto& column) { column.clear(); });
-}
-
 void WallContactList::keep_entries(const std::vector<char>& keep) {
   for_each_column(*this, [&keep](auto& column) {
     std::size_t kept = 0;

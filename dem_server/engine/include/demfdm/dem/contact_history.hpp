@@ -15,13 +15,6 @@ struct BallPairHistory {
   std::vector<double> rolling_moment;  // on the second ball (N m)
 };
 
-// One ball–wall contact: a row of WallContactList.
-struct WallContact {
-  std::uint32_t ball = 0, feature = 0;
-  double shear_force = 0.0, rolling_moment = 0.0;
-  double normal_force = 0.0, overlap = 0.0, point_x = 0.0, point_y = 0.0, normal_x = 0.0, normal_y = 0.0;
-};
-
 // Ball–wall contacts of the last cycle, ordered by ball index. `feature` says what the ball touches:
 // 2 s for the interior of segment s, 2 v + 1 for wall node v.
 struct WallContactList {
@@ -29,8 +22,8 @@ struct WallContactList {
   std::vector<double> shear_force, rolling_moment;
   std::vector<double> normal_force, overlap, point_x, point_y, normal_x, normal_y;  // for output (normal: wall -> ball)
 
-  // Applies `f` to every column in declaration order (const or not): clearing, compaction and the checkpoint
-  // go through here, so a new column is listed once more here and in WallContact/push_back only.
+  // Applies `f` to every column in declaration order (const or not): resizing, compaction and the checkpoint
+  // go through here, so a new column is listed here once more and nowhere else.
   template <typename List, typename F>
   static void for_each_column(List& list, F&& f) {
     f(list.ball);
@@ -45,18 +38,8 @@ struct WallContactList {
     f(list.normal_y);
   }
 
-  void clear();  // keeps the capacity
-  void push_back(const WallContact& c) {  // inline: the wall kernel appends every contact of every cycle
-    ball.push_back(c.ball);
-    feature.push_back(c.feature);
-    shear_force.push_back(c.shear_force);
-    rolling_moment.push_back(c.rolling_moment);
-    normal_force.push_back(c.normal_force);
-    overlap.push_back(c.overlap);
-    point_x.push_back(c.point_x);
-    point_y.push_back(c.point_y);
-    normal_x.push_back(c.normal_x);
-    normal_y.push_back(c.normal_y);
+  void resize(std::size_t n) {
+    for_each_column(*this, [n](auto& column) { column.resize(n); });
   }
   // Keeps the entries whose keep[c] is non-zero, in their order.
   void keep_entries(const std::vector<char>& keep);

@@ -7,18 +7,20 @@
 
 namespace demfdm::dem {
 
-// A wall feature one ball touches this cycle, before its force is computed.
+// A wall feature a ball touches this cycle, with the history it inherits, before its force is computed.
 struct WallFeatureContact {
+  std::uint32_t ball;     // ball index
   std::uint32_t feature;  // 2 s (edge) or 2 v + 1 (vertex)
   double px, py;          // contact point on the wall
   double t;               // position along the segment (edges)
   double distance;        // centre to contact point
+  double shear_force, rolling_moment;  // from the previous cycle's contact with this or an adjacent feature
 };
 
 // Working space of wall_contact_forces, kept between cycles (its contents mean nothing between calls).
 struct WallContactScratch {
+  std::vector<WallFeatureContact> touching;  // this cycle's contacts, in ball order
   std::vector<char> previous_used;           // per previous contact: its history has been handed on
-  std::vector<WallFeatureContact> found;     // the current ball's contacts
   std::vector<std::uint32_t> vertices_seen;  // the current ball's wall nodes already tested
 };
 
