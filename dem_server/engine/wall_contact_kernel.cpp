@@ -3,16 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "demfdm/dem/contact_law.hpp"
+
 namespace demfdm::dem {
 
 namespace {
-
-struct FeatureContact {
-  std::uint32_t feature;   // 2 s (edge) or 2 v + 1 (vertex)
-  double px, py;           // contact point on the wall
-  double t;                // position along the segment (edges)
-  double distance;         // centre to contact point
-};
 
 bool features_adjacent(const WallSystem& walls, std::uint32_t f, std::uint32_t g) {
   if (f == g) return true;
@@ -37,26 +32,20 @@ double projection(const WallSystem& walls, std::uint32_t s, double px, double py
   return len2 > 0.0 ? ((px - ax) * ex + (py - ay) * ey) / len2 : 0.0;
 }
 
-}  // namespace
-
-void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourList& list,
-                         const std::vector<PairParameters>& wall_parameters, const WallContactList& previous,
-                         WallContactList& contacts, double dt, const ContactFeatures& features, ContactPassResult& result) {
-  std::fill(walls.force_x.begin(), walls.force_x.end(), 0.0);
-  std::fill(walls.force_y.begin(), walls.force_y.end(), 0.0);
-  std::fill(walls.moment.begin(), walls.moment.end(), 0.0);
-  std::fill(walls.contact_count.begin(), walls.contact_count.end(), 0u);
-  std::fill(walls.stiffness_sum.begin(), walls.stiffness_sum.end(), 0.0);
-  std::fill(walls.node_stiffness.begin(), walls.node_stiffness.end(), 0.0);
-
-  contacts.clear();
-  std::vector<char> previous_used(previous.size(), 0);
+// Pass 1, the same for every feature set: the wall features each ball touches (closest-feature rule) and the
+// history each contact inherits, in ball order, into scratch.touching.
+void find_wall_contacts(const BallState& balls, const WallSystem& walls, const NeighbourList& list,
+                        const WallContactList& previous, WallContactScratch& scratch) {
+  // Kept between cycles: once grown to the largest contact count, no cycle allocates.
+  std::vector<WallFeatureContact>& touching = scratch.touching;
+  std::vector<char>& previous_used = scratch.previous_used;
+  std::vector<std::uint32_t>& vertices_seen = scratch.vertices_seen;
+  touching.clear();
+  previous_used.assign(previous.size(), 0);
   std::size_t prev_cursor = 0;
 
   const WallNodes& nd = walls.nodes;
   const std::size_t candidate_count = list.wall_ball.size();
-  std::vector<FeatureContact> found;
-  std::vector<std::uint32_t> vertices_seen;
 
   std::size_t k = 0;
   while (k < candidate_count) {
@@ -65,7 +54,7 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
     while (k_end < candidate_count && list.wall_ball[k_end] == b) ++k_end;
     const double cx = balls.x[b], cy = balls.y[b], r = balls.radius[b];
 
-    found.clear();
+    const std::size_t first_of_ball = touching.size();
     vertices_seen.clear();
     for (std::size_t c = k; c < k_end; ++c) {
       const std::uint32_t s = list.wall_segment[c];
@@ -75,7 +64,7 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
         const double px = nd.x[a] + t * (nd.x[e] - nd.x[a]);
         const double py = nd.y[a] + t * (nd.y[e] - nd.y[a]);
         const double dist = std::hypot(cx - px, cy - py);
-        if (dist < r) found.push_back({2u * s, px, py, t, dist});
+        if (dist < r) touching.push_back({b, 2u * s, px, py, t, dist, 0.0, 0.0});
         continue;
       }
       const std::uint32_t v = (t <= 0.0) ? walls.node_a[s] : walls.node_b[s];
@@ -92,7 +81,7 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
           break;
         }
       }
-      if (!shadowed) found.push_back({2u * v + 1u, nd.x[v], nd.y[v], 0.0, dist});
+      if (!shadowed) touching.push_back({b, 2u * v + 1u, nd.x[v], nd.y[v], 0.0, dist, 0.0, 0.0});
     }
 
     // Previous contacts of this ball (both lists are ordered by ball).
@@ -100,14 +89,9 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
     std::size_t prev_end = prev_cursor;
     while (prev_end < previous.size() && previous.ball[prev_end] == b) ++prev_end;
 
-    for (const FeatureContact& fc : found) {
-      const bool is_edge = (fc.feature & 1u) == 0;
-      const std::uint32_t s_or_v = fc.feature >> 1;
-      const std::uint8_t mat = is_edge ? walls.material[s_or_v]
-                                       : walls.material[walls.node_segment_list[walls.node_segment_start[s_or_v]]];
-      const PairParameters& pp = wall_parameters[mat];
+    for (std::size_t c = first_of_ball; c < touching.size(); ++c) {
+      WallFeatureContact& fc = touching[c];
       // History: same feature first, else an adjacent one (the contact slid over a joint).
-      double shear = 0.0, rolling = 0.0;
       std::size_t match = prev_end;
       for (std::size_t q = prev_cursor; q < prev_end; ++q) {
         if (!previous_used[q] && previous.feature[q] == fc.feature) { match = q; break; }
@@ -119,9 +103,32 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
       }
       if (match != prev_end) {
         previous_used[match] = 1;
-        shear = previous.shear_force[match];
-        rolling = previous.rolling_moment[match];
+        fc.shear_force = previous.shear_force[match];
+        fc.rolling_moment = previous.rolling_moment[match];
       }
+    }
+    k = k_end;
+  }
+}
+
+// Pass 2: the contact law on every contact pass 1 found, one instantiation per feature set
+// (contact_features.hpp). `contacts` has one row per contact already; every column is written here.
+struct WallContactKernel {
+  template <ContactFeatures F>
+  static void run(BallState& balls, WallSystem& walls, const std::vector<PairParameters>& wall_parameters,
+                  const std::vector<WallFeatureContact>& touching, WallContactList& contacts, double dt,
+                  ContactPassResult& result) {
+    const WallNodes& nd = walls.nodes;
+    for (std::size_t c = 0; c < touching.size(); ++c) {
+      const WallFeatureContact& fc = touching[c];
+      const std::uint32_t b = fc.ball;
+      const double cx = balls.x[b], cy = balls.y[b], r = balls.radius[b];
+      const bool is_edge = (fc.feature & 1u) == 0;
+      const std::uint32_t s_or_v = fc.feature >> 1;
+      const std::uint8_t mat = is_edge ? walls.material[s_or_v]
+                                       : walls.material[walls.node_segment_list[walls.node_segment_start[s_or_v]]];
+      const PairParameters& pp = wall_parameters[mat];
+      double shear = fc.shear_force, rolling = fc.rolling_moment;
 
       const double nx = (cx - fc.px) / fc.distance, ny = (cy - fc.py) / fc.distance;  // wall -> ball
       const double overlap = r - fc.distance;
@@ -142,61 +149,56 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
         wvy = nd.vy[s_or_v];
       }
       const double dvx = balls.vx[b] - wvx, dvy = balls.vy[b] - wvy;
-      const double fn_elastic = pp.kn * overlap;
+      const double fn_elastic = normal_elastic_force(pp, overlap);
       double fn = fn_elastic;
-      const double mstar = balls.mass[b];
-      if (features.viscous) {
+      const double mstar = balls.mass[b];  // the wall is rigid: m* = m_ball
+      if constexpr (F.viscous) {
         const double vn = dvx * nx + dvy * ny;
-        const double cn = 2.0 * pp.beta_n * std::sqrt(pp.kn * mstar) + pp.gamma_n * mstar;
+        const double cn = normal_damping_coefficient(pp, mstar);
         fn -= cn * vn;
-        if (features.energy) result.viscous_dissipation += cn * vn * vn * dt;
+        if constexpr (F.energy) result.viscous_dissipation += dashpot_dissipation(cn, vn, dt);
       }
       double force_x = fn * nx, force_y = fn * ny;  // on the ball
       double ft = 0.0;
       const double lever = fc.distance;  // centre to the wall contact point
-      if (features.shear) {
+      if constexpr (F.shear) {
         double vt = -dvx * ny + dvy * nx;
-        if (features.rotation) vt -= balls.omega[b] * lever;
-        const double trial = shear - pp.ks * vt * dt;
-        const double limit = pp.friction * fn_elastic;
-        double fs = trial;
-        bool sliding = false;
-        if (std::fabs(trial) > limit) {
-          fs = std::copysign(limit, trial);
-          sliding = true;
-          if (features.energy) result.friction_dissipation += 0.5 * (shear + fs) * (trial - fs) / pp.ks;
+        if constexpr (F.rotation) vt -= balls.omega[b] * lever;
+        const CappedSpring fs = capped_spring_update(shear, pp.ks, vt, dt, shear_limit(pp, fn_elastic));
+        if constexpr (F.energy) {
+          if (fs.sliding) result.friction_dissipation += slip_dissipation(shear, fs, pp.ks);
         }
-        shear = fs;
-        ft = fs;
-        if (features.viscous && !sliding) {
-          const double cs = 2.0 * pp.beta_s * std::sqrt(pp.ks * mstar);
-          ft -= cs * vt;
-          if (features.energy) result.viscous_dissipation += cs * vt * vt * dt;
+        shear = fs.value;
+        ft = fs.value;
+        if constexpr (F.viscous) {
+          if (shear_dashpot_acts(pp, fs.sliding)) {
+            const double cs = shear_damping_coefficient(pp, mstar);
+            ft -= cs * vt;
+            if constexpr (F.energy) result.viscous_dissipation += dashpot_dissipation(cs, vt, dt);
+          }
         }
         force_x -= ft * ny;
         force_y += ft * nx;
       } else {
         shear = 0.0;
       }
-      double ball_moment = features.rotation ? -lever * ft : 0.0;
-      if (features.rolling && features.rotation) {
-        const double kr = pp.ks * r * r;
-        const double trial = rolling - kr * balls.omega[b] * dt;
-        const double limit = pp.rolling_friction * r * fn_elastic;
-        double mr = trial;
-        if (std::fabs(trial) > limit) {
-          mr = std::copysign(limit, trial);
-          if (features.energy && kr > 0.0) result.friction_dissipation += 0.5 * (rolling + mr) * (trial - mr) / kr;
+      double ball_moment = F.rotation ? -lever * ft : 0.0;
+      if constexpr (F.rolling && F.rotation) {
+        const double kr = rolling_stiffness(pp, r);  // Rbar = r against a wall
+        const CappedSpring mr =
+            capped_spring_update(rolling, kr, balls.omega[b], dt, rolling_limit(pp, r, fn_elastic));
+        if constexpr (F.energy) {
+          if (mr.sliding && kr > 0.0) result.friction_dissipation += slip_dissipation(rolling, mr, kr);
         }
-        rolling = mr;
-        ball_moment += mr;
+        rolling = mr.value;
+        ball_moment += mr.value;
       } else {
         rolling = 0.0;
       }
       balls.fx[b] += force_x;
       balls.fy[b] += force_y;
       balls.moment[b] += ball_moment;
-      if (features.energy) result.wall_work += (force_x * wvx + force_y * wvy) * dt;
+      if constexpr (F.energy) result.wall_work += (force_x * wvx + force_y * wvy) * dt;
       ++result.contact_count;
       if (ratio > 0.0) result.normal_force_sum += std::hypot(force_x, force_y);
 
@@ -229,19 +231,36 @@ void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourLis
         walls.node_stiffness[v] += pp.kn;
       }
 
-      contacts.ball.push_back(b);
-      contacts.feature.push_back(fc.feature);
-      contacts.shear_force.push_back(shear);
-      contacts.rolling_moment.push_back(rolling);
-      contacts.normal_force.push_back(fn);
-      contacts.overlap.push_back(overlap);
-      contacts.point_x.push_back(fc.px);
-      contacts.point_y.push_back(fc.py);
-      contacts.normal_x.push_back(nx);
-      contacts.normal_y.push_back(ny);
+      contacts.ball[c] = b;
+      contacts.feature[c] = fc.feature;
+      contacts.shear_force[c] = shear;
+      contacts.rolling_moment[c] = rolling;
+      contacts.normal_force[c] = fn;
+      contacts.overlap[c] = overlap;
+      contacts.point_x[c] = fc.px;
+      contacts.point_y[c] = fc.py;
+      contacts.normal_x[c] = nx;
+      contacts.normal_y[c] = ny;
     }
-    k = k_end;
   }
+};
+
+}  // namespace
+
+void wall_contact_forces(BallState& balls, WallSystem& walls, const NeighbourList& list,
+                         const std::vector<PairParameters>& wall_parameters, const WallContactList& previous,
+                         WallContactList& contacts, WallContactScratch& scratch, double dt,
+                         const ContactFeatures& features, ContactPassResult& result) {
+  std::fill(walls.force_x.begin(), walls.force_x.end(), 0.0);
+  std::fill(walls.force_y.begin(), walls.force_y.end(), 0.0);
+  std::fill(walls.moment.begin(), walls.moment.end(), 0.0);
+  std::fill(walls.contact_count.begin(), walls.contact_count.end(), 0u);
+  std::fill(walls.stiffness_sum.begin(), walls.stiffness_sum.end(), 0.0);
+  std::fill(walls.node_stiffness.begin(), walls.node_stiffness.end(), 0.0);
+  find_wall_contacts(balls, walls, list, previous, scratch);
+  contacts.resize(scratch.touching.size());
+  kContactKernels<WallContactKernel>[contact_feature_index(features)](balls, walls, wall_parameters, scratch.touching,
+                                                                      contacts, dt, result);
 }
 
 }  // namespace demfdm::dem

@@ -21,7 +21,28 @@ struct WallContactList {
   std::vector<std::uint32_t> ball, feature;
   std::vector<double> shear_force, rolling_moment;
   std::vector<double> normal_force, overlap, point_x, point_y, normal_x, normal_y;  // for output (normal: wall -> ball)
-  void clear();
+
+  // Applies `f` to every column in declaration order (const or not): resizing, compaction and the checkpoint
+  // go through here, so a new column is listed here once more and nowhere else.
+  template <typename List, typename F>
+  static void for_each_column(List& list, F&& f) {
+    f(list.ball);
+    f(list.feature);
+    f(list.shear_force);
+    f(list.rolling_moment);
+    f(list.normal_force);
+    f(list.overlap);
+    f(list.point_x);
+    f(list.point_y);
+    f(list.normal_x);
+    f(list.normal_y);
+  }
+
+  void resize(std::size_t n) {
+    for_each_column(*this, [n](auto& column) { column.resize(n); });
+  }
+  // Keeps the entries whose keep[c] is non-zero, in their order.
+  void keep_entries(const std::vector<char>& keep);
   std::size_t size() const { return ball.size(); }
 };
 
