@@ -46,8 +46,11 @@ endif()
 
 enable_testing()
 
-add_subdirectory(common)
-add_subdirectory(protocol)
+# In layer order: each folder depends only on folders above it.
+add_subdirectory(core)       # exit codes, instability error (header-only)
+add_subdirectory(protocol)   # codec, transports, sessions: on core
+add_subdirectory(common)     # scenario reader, HDF5/XDMF output, progress, signals, version
+add_subdirectory(unit_cell)  # the coupled unit cell's dimensions and plane-strain conversion: on common
 add_subdirectory(dem_server)
 add_subdirectory(fdm_server)
 add_subdirectory(sweep)

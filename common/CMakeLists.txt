@@ -1,5 +1,6 @@
-# What both solver sides share (and only that): exit codes, version stamp, scenario reading, HDF5/XDMF output,
-# progress display, stop signals, plane-strain conversion.
+# What both solver sides share (and only that): version stamp, scenario reading, HDF5/XDMF output, run
+# metadata, progress display, stop signals. Exit codes and the instability error are in core/, the unit cell in
+# unit_cell/.
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 file(GLOB demfdm_common_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(demfdm_common ${demfdm_common_sources} ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <exception>
 
-#include "demfdm/common/exit_codes.hpp"
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/exit_codes.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/dem/instability_error.hpp"
 #include "demfdm/dem_coupled/coupled_dem_side.hpp"

@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <exception>
 
-#include "demfdm/common/exit_codes.hpp"
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/exit_codes.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/fdm_coupled/coupled_server.hpp"
 #include "demfdm/fdm_server/run_standalone.hpp"

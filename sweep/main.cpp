@@ -8,7 +8,7 @@
 
 #include <cstdio>
 
-#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/core/exit_codes.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/protocol/mpi_transport.hpp"
 #include "demfdm/protocol/server_command_line.hpp"

@@ -14,7 +14,7 @@
 #include <numbers>
 #include <string>
 
-#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/core/exit_codes.hpp"
 #include "demfdm/dem/contact_closed_forms.hpp"
 #include "demfdm/dem/model.hpp"
 

@@ -2,4 +2,4 @@
 file(GLOB demfdm_dem_coupled_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(demfdm_dem_coupled ${demfdm_dem_coupled_sources})
 target_include_directories(demfdm_dem_coupled PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(demfdm_dem_coupled PUBLIC demfdm_dem_runner demfdm_protocol demfdm_common)
+target_link_libraries(demfdm_dem_coupled PUBLIC demfdm_dem_runner demfdm_protocol_session demfdm_common)

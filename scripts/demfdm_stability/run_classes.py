@@ -15,7 +15,7 @@ ALL = (STABLE, DETECTOR, REFUSED, FAILED, SILENT_NAN, CRASH, HANG)
 # without naming an instability is counted as well: a failure has to say what went wrong.
 MUST_NEVER = (FAILED, SILENT_NAN, CRASH, HANG)
 
-# Kinds of detector diagnostics, matched in order on the diagnostic text (common/instability_error.hpp
+# Kinds of detector diagnostics, matched in order on the diagnostic text (core/.../instability_error.hpp
 # and the detectors in dem_server/engine/model.cpp and fdm_server/engine/src/solver.cpp).
 DETECTOR_KINDS = (
     ("(inverted)", "inverted zone"),

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/core/exit_codes.hpp"
 #include "demfdm/dem_coupled/coupled_dem_side.hpp"
 #include "demfdm/fdm_coupled/coupled_server.hpp"
 #include "demfdm/protocol/mpi_transport.hpp"

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/core/exit_codes.hpp"
 
 namespace demfdm::sweep {
 namespace {

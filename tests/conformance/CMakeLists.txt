@@ -1,7 +1,7 @@
 # The conformance kit, and ctest runs of it against both mocks over TCP and Unix sockets. The runs against
 # dem_server and fdm_server are added where those servers are built.
 add_executable(protocol_conformance protocol_conformance.cpp peer_process.cpp)
-target_link_libraries(protocol_conformance PRIVATE demfdm_protocol)
+target_link_libraries(protocol_conformance PRIVATE demfdm_protocol_session demfdm_common demfdm_core)
 
 function(demfdm_add_conformance_test name role transport command)
   add_test(NAME ${name}

@@ -28,7 +28,7 @@
 
 #include "../mocks/bore_interface.hpp"
 #include "../mocks/spring_wall_dem.hpp"
-#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/core/exit_codes.hpp"
 #include "demfdm/common/version.hpp"
 #include "demfdm/protocol/address.hpp"
 #include "demfdm/protocol/byte_order.hpp"

@@ -1,6 +1,6 @@
 # The continuum stand-in for the DEM side (checks the coupling itself; see continuum_column.cpp).
 add_executable(continuum_column continuum_column.cpp)
-target_link_libraries(continuum_column PRIVATE demfdm_fdm demfdm_protocol demfdm_common)
+target_link_libraries(continuum_column PRIVATE demfdm_fdm demfdm_unit_cell demfdm_protocol_session demfdm_common)
 
 # The stand-in is a DEM side like any other: the conformance kit checks it (functions from tests/conformance).
 foreach(transport tcp unix)

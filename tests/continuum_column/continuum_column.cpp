@@ -18,7 +18,7 @@
 #include <map>
 
 #include "demfdm/common/scenario_table.hpp"
-#include "demfdm/common/unit_cell_dimensions.hpp"
+#include "demfdm/unit_cell/unit_cell_dimensions.hpp"
 #include "demfdm/common/version.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
 #include "demfdm/fdm/coupling.hpp"

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <string>
 
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
 #include "demfdm/fdm/grid_generation.hpp"
 #include "demfdm/fdm/solver.hpp"

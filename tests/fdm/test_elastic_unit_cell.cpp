@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "demfdm/common/exact_unit_cell.hpp"
+#include "demfdm/test_support/exact_unit_cell.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
 #include "demfdm/fdm/grid_generation.hpp"
 #include "demfdm/fdm/measurement.hpp"

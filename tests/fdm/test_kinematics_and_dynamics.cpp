@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/fdm/boundary_conditions.hpp"
 #include "demfdm/fdm/grid_generation.hpp"
 #include "demfdm/fdm/initial_stress.hpp"

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <numbers>
 
-#include "demfdm/common/exact_unit_cell.hpp"
+#include "demfdm/test_support/exact_unit_cell.hpp"
 #include "demfdm/common/h5_file.hpp"
 #include "demfdm/common/snapshot_group.hpp"
 #include "demfdm/fdm_server/run_standalone.hpp"

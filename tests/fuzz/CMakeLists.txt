@@ -7,26 +7,21 @@ if(NOT DEMFDM_CLANGXX)
   return()
 endif()
 
-set(fuzz_sources
-  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_frame_decoder.cpp
-  ${CMAKE_SOURCE_DIR}/protocol/src/codec.cpp
-  ${CMAKE_SOURCE_DIR}/protocol/src/any_message.cpp
-  ${CMAKE_SOURCE_DIR}/protocol/src/messages.cpp
-  ${CMAKE_SOURCE_DIR}/protocol/src/frame_header.cpp
-  ${CMAKE_SOURCE_DIR}/protocol/src/crc32c.cpp
-  ${CMAKE_SOURCE_DIR}/protocol/src/error_code.cpp)
-file(GLOB fuzz_headers ${CMAKE_SOURCE_DIR}/protocol/include/demfdm/protocol/*.hpp ${CMAKE_SOURCE_DIR}/protocol/src/*.hpp)
+# Built as a project of its own (clang_project/) that links the codec target, configured and built as part of
+# this build (target protocol_fuzz); its own build tree tracks the codec's sources.
+include(ExternalProject)
 set(fuzz_binary ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/protocol_fuzz)
-add_custom_command(
-  OUTPUT ${fuzz_binary}
-  COMMAND ${DEMFDM_CLANGXX} -std=c++20 -O1 -g -march=native -fno-omit-frame-pointer
-          -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-          -I${CMAKE_SOURCE_DIR}/protocol/include -I${CMAKE_SOURCE_DIR}/common/include
-          ${fuzz_sources} -lfmt -o ${fuzz_binary}
-  DEPENDS ${fuzz_sources} ${fuzz_headers}
-  COMMENT "Building libFuzzer target protocol_fuzz with clang"
-  VERBATIM)
-add_custom_target(protocol_fuzz ALL DEPENDS ${fuzz_binary})
+ExternalProject_Add(protocol_fuzz
+  SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/clang_project
+  BINARY_DIR ${CMAKE_CURRENT_BINARY_DIR}/clang_project
+  CMAKE_ARGS -DCMAKE_CXX_COMPILER=${DEMFDM_CLANGXX}
+             -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+             -DCMAKE_RUNTIME_OUTPUT_DIRECTORY=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+             -DDEMFDM_PROTOCOL_CODEC_DIR=${CMAKE_SOURCE_DIR}/protocol/codec
+             -DDEMFDM_FUZZ_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/fuzz_frame_decoder.cpp
+  INSTALL_COMMAND ""
+  BUILD_ALWAYS ON
+  BUILD_BYPRODUCTS ${fuzz_binary})
 
 # Seed corpus: the golden vectors (valid and invalid). Copied, because libFuzzer writes new inputs into it.
 add_test(NAME protocol.fuzz_frame_decoder

@@ -5,13 +5,13 @@ set(demfdm_transport_scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch)
 file(MAKE_DIRECTORY ${demfdm_transport_scratch})
 
 add_executable(transport_tests address_test.cpp stream_contract_test.cpp stream_kind_test.cpp)
-target_link_libraries(transport_tests PRIVATE demfdm_protocol GTest::gtest_main GTest::gmock)
+target_link_libraries(transport_tests PRIVATE demfdm_protocol_transport GTest::gtest_main GTest::gmock)
 gtest_discover_tests(transport_tests TEST_PREFIX "transport." WORKING_DIRECTORY ${demfdm_transport_scratch}
                      PROPERTIES TIMEOUT 60)
 
 # Own executable: it replaces the global operator new to count allocations.
 add_executable(transport_allocation_tests steady_state_allocation_test.cpp)
-target_link_libraries(transport_allocation_tests PRIVATE demfdm_protocol GTest::gtest_main)
+target_link_libraries(transport_allocation_tests PRIVATE demfdm_protocol_transport GTest::gtest_main)
 gtest_discover_tests(transport_allocation_tests TEST_PREFIX "transport." WORKING_DIRECTORY ${demfdm_transport_scratch}
                      PROPERTIES TIMEOUT 60)
 
@@ -21,7 +21,7 @@ gtest_discover_tests(transport_allocation_tests TEST_PREFIX "transport." WORKING
 set(demfdm_transport_mpi_environment
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_btl=self,vader;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMPI_MCA_plm=isolated")
 add_executable(transport_mpi_tests mpi_contract_test.cpp)
-target_link_libraries(transport_mpi_tests PRIVATE demfdm_protocol GTest::gtest_main)
+target_link_libraries(transport_mpi_tests PRIVATE demfdm_protocol_transport GTest::gtest_main)
 add_test(NAME transport.mpi_contract
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:transport_mpi_tests> --gtest_filter=MpiContract.*
                  : ${MPIEXEC_NUMPROC_FLAG} 1 $<TARGET_FILE:transport_mpi_tests> --gtest_filter=MpiContract.*
@@ -31,7 +31,7 @@ set_tests_properties(transport.mpi_contract PROPERTIES
   ENVIRONMENT "${demfdm_transport_mpi_environment}")
 # The transports of a sweep's pairs: one job of 4 ranks split into two pair communicators.
 add_executable(transport_mpi_pair_tests mpi_pair_test.cpp)
-target_link_libraries(transport_mpi_pair_tests PRIVATE demfdm_protocol GTest::gtest_main)
+target_link_libraries(transport_mpi_pair_tests PRIVATE demfdm_protocol_transport GTest::gtest_main)
 add_test(NAME transport.mpi_pairs
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 4 $<TARGET_FILE:transport_mpi_pair_tests>
          WORKING_DIRECTORY ${demfdm_transport_scratch})

@@ -10,8 +10,8 @@
 
 #include <toml++/toml.h>
 
-#include "demfdm/common/exit_codes.hpp"
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/exit_codes.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/version.hpp"
 #include "demfdm/dem/gradation.hpp"

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "demfdm/common/exit_codes.hpp"
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/exit_codes.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/stop_signal.hpp"
 #include "demfdm/common/version.hpp"

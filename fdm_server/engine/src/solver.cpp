@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/fdm/elastic_model.hpp"
 #include "demfdm/fdm/modified_cam_clay_model.hpp"
 #include "demfdm/fdm/mohr_coulomb_model.hpp"

@@ -9,7 +9,7 @@
 
 #include "demfdm/common/h5_file.hpp"
 #include "demfdm/common/history_writer.hpp"
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/common/progress_bar.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/snapshot_group.hpp"

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/instability_error.hpp"
 
 namespace demfdm::dem {
 

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "demfdm/common/scenario_table.hpp"
-#include "demfdm/common/unit_cell_dimensions.hpp"
+#include "demfdm/unit_cell/unit_cell_dimensions.hpp"
 #include "demfdm/fdm/materials.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
 

@@ -1,4 +1,4 @@
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/instability_error.hpp"
 
 #include <cmath>
 

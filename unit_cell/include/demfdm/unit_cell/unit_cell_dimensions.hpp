@@ -1,5 +1,5 @@
 #pragma once
-#include "demfdm/common/plane_strain_conversion.hpp"
+#include "demfdm/unit_cell/plane_strain_conversion.hpp"
 #include "demfdm/common/scenario_table.hpp"
 
 namespace demfdm {

@@ -1,4 +1,4 @@
-#include "demfdm/common/plane_strain_conversion.hpp"
+#include "demfdm/unit_cell/plane_strain_conversion.hpp"
 
 #include <cmath>
 #include <limits>

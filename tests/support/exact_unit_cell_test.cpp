@@ -1,4 +1,4 @@
-#include "demfdm/common/exact_unit_cell.hpp"
+#include "demfdm/test_support/exact_unit_cell.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "demfdm/common/lame_constants.hpp"
+#include "demfdm/test_support/lame_constants.hpp"
 
 namespace demfdm {
 namespace {

@@ -1,4 +1,4 @@
-#include "demfdm/common/exact_unit_cell.hpp"
+#include "demfdm/test_support/exact_unit_cell.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "demfdm/common/unit_cell_dimensions.hpp"
+#include "demfdm/unit_cell/unit_cell_dimensions.hpp"
 
 #include <fmt/format.h>
 

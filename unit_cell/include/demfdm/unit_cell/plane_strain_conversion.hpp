@@ -11,7 +11,7 @@ namespace demfdm {
 // with B = R unless another width is chosen. Tan, Tjahyono & Oo (2008, J. Geotech. Geoenviron. Eng. 134(2))
 // recommend this equal-area-ratio column width for elasto-plastic analyses. With the equal-area-ratio
 // conversion the material parameters of column and soil are used unchanged: the composite stiffness of the
-// cell follows from the geometry (see exact_unit_cell.hpp for the linear-elastic closed form).
+// cell follows from the geometry (tests/support, exact_unit_cell.hpp, has the linear-elastic closed form).
 //
 // Every function throws std::invalid_argument for non-finite, non-positive or inconsistent input
 // (column not narrower than the cell).

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/core/exit_codes.hpp"
 #include "demfdm/protocol/address.hpp"
 #include "demfdm/protocol/transport_factory.hpp"
 

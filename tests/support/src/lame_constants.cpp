@@ -1,4 +1,4 @@
-#include "demfdm/common/lame_constants.hpp"
+#include "demfdm/test_support/lame_constants.hpp"
 
 #include <cmath>
 #include <stdexcept>
