@@ -11,7 +11,7 @@
 using namespace demfdm::protocol;
 
 namespace demfdm::protocol::detail {
-// Internal entry of protocol/src/crc32c.cpp: the same CRC with the carry-less folding stage switched off, so
+// Internal entry of protocol/codec/src/crc32c.cpp: the same CRC with the carry-less folding stage switched off, so
 // the crc32-instruction stages (three streams, then serial) are checked on every length here even on a host
 // whose crc32c_update folds everything from 256 bytes on.
 std::uint32_t crc32c_update_stages(std::uint32_t state, std::span<const std::byte> data, bool allow_folding);
