@@ -10,8 +10,8 @@
 #include <exception>
 #include <string>
 
-#include "demfdm/common/exit_codes.hpp"
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/exit_codes.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/dem/instability_error.hpp"
 #include "demfdm/dem_config/table_ownership.hpp"

@@ -2,7 +2,7 @@
 file(GLOB demfdm_fdm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/src/*.cpp)
 add_library(demfdm_fdm ${demfdm_fdm_sources})
 target_include_directories(demfdm_fdm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/include)
-target_link_libraries(demfdm_fdm PUBLIC demfdm_common Eigen3::Eigen)
+target_link_libraries(demfdm_fdm PUBLIC demfdm_core Eigen3::Eigen)
 
 add_executable(bench_fdm ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_fdm.cpp)
 target_link_libraries(bench_fdm PRIVATE demfdm_fdm benchmark::benchmark)
@@ -12,7 +12,7 @@ target_link_libraries(bench_fdm PRIVATE demfdm_fdm benchmark::benchmark)
 file(GLOB demfdm_fdm_config_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/src/*.cpp)
 add_library(demfdm_fdm_config ${demfdm_fdm_config_sources})
 target_include_directories(demfdm_fdm_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
-target_link_libraries(demfdm_fdm_config PUBLIC demfdm_fdm demfdm_common)
+target_link_libraries(demfdm_fdm_config PUBLIC demfdm_fdm demfdm_unit_cell demfdm_common)
 
 # Standalone runner (the stage plan, output) as a library so the coupled server mode and tests reuse it.
 file(GLOB demfdm_fdm_runner_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runner/src/*.cpp)

@@ -3,4 +3,4 @@
 file(GLOB demfdm_dem_config_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(demfdm_dem_config ${demfdm_dem_config_sources})
 target_include_directories(demfdm_dem_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(demfdm_dem_config PUBLIC demfdm_dem demfdm_common PRIVATE fmt::fmt)
+target_link_libraries(demfdm_dem_config PUBLIC demfdm_dem demfdm_unit_cell demfdm_common PRIVATE fmt::fmt)

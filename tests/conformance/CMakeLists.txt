@@ -1,7 +1,7 @@
 # The conformance kit, and ctest runs of it against both mocks over TCP and Unix sockets. The runs against
 # dem_server and fdm_server are added where those servers are built.
 add_executable(protocol_conformance protocol_conformance.cpp peer_process.cpp)
-target_link_libraries(protocol_conformance PRIVATE demfdm_protocol)
+target_link_libraries(protocol_conformance PRIVATE demfdm_protocol_session demfdm_common demfdm_core)
 
 function(demfdm_add_conformance_test name role transport command)
   add_test(NAME ${name}
@@ -78,7 +78,7 @@ endif()
 # Fault injection on the handshake (token files, stray connections, a pre-handshake header), and the kit's
 # checks of the 1.2 receiver rules against the mock DEM side: label `system`.
 add_executable(handshake_fault_tests handshake_faults_test.cpp peer_process.cpp)
-target_link_libraries(handshake_fault_tests PRIVATE demfdm_protocol GTest::gtest_main)
+target_link_libraries(handshake_fault_tests PRIVATE demfdm_protocol_session demfdm_core GTest::gtest_main)
 target_compile_definitions(handshake_fault_tests PRIVATE DEMFDM_MOCK_DEM="$<TARGET_FILE:mock_dem>"
                                                          DEMFDM_MOCK_FDM="$<TARGET_FILE:mock_fdm>")
 include(GoogleTest)

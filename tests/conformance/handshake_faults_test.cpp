@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/core/exit_codes.hpp"
 #include "demfdm/protocol/byte_order.hpp"
 #include "demfdm/protocol/channel.hpp"
 #include "demfdm/protocol/transport_factory.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "demfdm/common/unit_cell_dimensions.hpp"
+#include "demfdm/unit_cell/unit_cell_dimensions.hpp"
 #include "demfdm/dem/gradation.hpp"
 
 namespace demfdm::dem_config {

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "demfdm/common/exit_codes.hpp"
-#include "demfdm/common/instability_error.hpp"
+#include "demfdm/core/exit_codes.hpp"
+#include "demfdm/core/instability_error.hpp"
 #include "demfdm/common/output_dir_lock.hpp"
 #include "demfdm/common/scenario_error.hpp"
 #include "demfdm/common/stop_signal.hpp"

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "demfdm/common/scenario_table.hpp"
-#include "demfdm/common/unit_cell_dimensions.hpp"
+#include "demfdm/unit_cell/unit_cell_dimensions.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
 #include "demfdm/fdm_config/material_parameters.hpp"
 

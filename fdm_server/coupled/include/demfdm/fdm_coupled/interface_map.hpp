@@ -4,7 +4,7 @@
 #include <ostream>
 #include <vector>
 
-#include "demfdm/common/unit_cell_dimensions.hpp"
+#include "demfdm/unit_cell/unit_cell_dimensions.hpp"
 #include "demfdm/fdm/model.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
 #include "demfdm/fdm_coupled/nodal_loads.hpp"

@@ -16,7 +16,7 @@
 #include <optional>
 #include <string_view>
 
-#include "demfdm/common/exit_codes.hpp"
+#include "demfdm/core/exit_codes.hpp"
 #include "demfdm/protocol/address.hpp"
 #include "demfdm/protocol/transport_factory.hpp"
 
