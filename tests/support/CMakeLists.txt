@@ -9,4 +9,4 @@ include(GoogleTest)
 add_executable(support_tests exact_unit_cell_test.cpp)
 # Eigen: the closed form is checked against a direct solve of the cell's linear equations.
 target_link_libraries(support_tests PRIVATE demfdm_test_support GTest::gtest_main Eigen3::Eigen)
-gtest_discover_tests(support_tests TEST_PREFIX "support." PROPERTIES TIMEOUT 60)
+gtest_discover_tests(support_tests TEST_PREFIX "support." PROPERTIES LABELS unit TIMEOUT 60)

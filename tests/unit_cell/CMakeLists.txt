@@ -2,4 +2,4 @@
 include(GoogleTest)
 add_executable(unit_cell_tests plane_strain_conversion_test.cpp)
 target_link_libraries(unit_cell_tests PRIVATE demfdm_unit_cell GTest::gtest_main)
-gtest_discover_tests(unit_cell_tests TEST_PREFIX "unit_cell." PROPERTIES TIMEOUT 60)
+gtest_discover_tests(unit_cell_tests TEST_PREFIX "unit_cell." PROPERTIES LABELS unit TIMEOUT 60)
