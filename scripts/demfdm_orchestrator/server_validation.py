@@ -7,8 +7,10 @@ without such a line): then the scene is checked when the server starts, and this
 
 Table ownership: `SERVER validate --print-owned-tables` prints, one per line, the dotted names of the tables
 that server owns: it checks every key there and refuses unknown ones (a name owns the table and everything
-below it). The tables both sides read ([cell], [loading], [coupling]) are in SHARED_TABLES: each side checks
-the keys it reads there and leaves the rest. The orchestrator's own tables and keys are ORCHESTRATOR_TABLES.
+below it). A table both sides checked only in part would go in SHARED_TABLES (each side checking the keys it
+reads there and leaving the rest, so a typo there would go unnamed): today there is none, since [cell],
+[loading] and [coupling] are read by the FDM side alone, which owns them. The orchestrator's own tables and keys
+are ORCHESTRATOR_TABLES.
 check_table_ownership() then requires every top-level key of a scenario (and every table below one a side
 owns only in part) to have exactly one owner, so a table nobody reads, or two sides refusing each other's
 keys, stops before the launch (exit 2). A server built before the flag (exit 2) is noted and not checked.
@@ -24,8 +26,8 @@ SCENARIO_ERROR_PREFIX = "scenario error:"
 PRINT_OWNED_TABLES = "--print-owned-tables"
 # Read by the orchestrator itself (scenario_file.py, sweep.py) or documentation only.
 ORCHESTRATOR_TABLES = ("title", "description", "quick", "sweep")
-# Read by both sides: owned by this list, each side checking only the keys it reads there.
-SHARED_TABLES = ("cell", "loading", "coupling")
+# Read by both sides, each checking only the keys it reads there: owned by this list. None today (module doc).
+SHARED_TABLES = ()
 _DOTTED_NAME = re.compile(r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*")
 
 

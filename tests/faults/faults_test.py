@@ -12,6 +12,7 @@ Environment: DEMFDM_SOURCE_DIR (repository), DEMFDM_BIN_DIR (build/bin), DEMFDM_
 import hashlib
 import json
 import os
+import signal
 import shutil
 import subprocess
 import sys
@@ -94,7 +95,11 @@ class TwoRunsOneDirectory(unittest.TestCase):
 
     def test_second_run_and_stray_server_are_refused(self):
         out = fresh("faults_busy")
-        first = subprocess.Popen(DEMFDM + ["run", SCENE, "--out", out, "--no-plots", "--no-untreated", "--bin-dir",
+        # The first run holds the footing at the target until it is interrupted, so that it is still running
+        # however fast the machine is while the others try the directory.
+        held = scene_variant("faults_held_cell.toml", "target_settlement = 0.002",
+                             "target_settlement = 0.002\nhold_cycles = 100000000")
+        first = subprocess.Popen(DEMFDM + ["run", held, "--out", out, "--no-plots", "--no-untreated", "--bin-dir",
                                            BIN, "--io-timeout", "10"],
                                  stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         deadline = time.time() + 60
@@ -117,11 +122,14 @@ class TwoRunsOneDirectory(unittest.TestCase):
         self.assertIn(f"pid {first.pid}", resume.stderr)
         # A server started by hand on the same directory is refused too.
         stray = subprocess.run([os.path.join(BIN, "fdm_server"), "--connect", "tcp://127.0.0.1:9", "--scene", SCENE,
-                                "--out", out, "--io-timeout", "1"], capture_output=True, text=True, timeout=60)
+                                "--out", out, "--token-file", os.path.join(out, "session.token"), "--io-timeout", "1"],
+                               capture_output=True, text=True, timeout=60)
         self.assertEqual(stray.returncode, 2, stray.stderr)
         self.assertIn("in use", stray.stderr)
         after = {k: v for k, v in tree_hashes(out).items() if k in stable}
         self.assertEqual(before, after)
+        self.assertIsNone(first.poll(), "the first run ended while the directory was tried")
+        first.send_signal(signal.SIGINT)  # Ctrl-C: both sides end cleanly, exit 0
         _, err = first.communicate(timeout=120)
         self.assertEqual(first.returncode, 0, err[-3000:])
         self.assertGreater(history_rows(os.path.join(out, "results.h5")), 0)
@@ -357,14 +365,19 @@ class NoOutWritesNothing(unittest.TestCase):
     working directory."""
 
     def test_pair_without_out(self):
-        with tempfile.TemporaryDirectory(dir=WORK) as cwd:
+        with tempfile.TemporaryDirectory(dir=WORK) as cwd, tempfile.TemporaryDirectory(dir=WORK) as secrets:
             address = f"unix://{os.path.join(cwd, 's.sock')}"
+            # The session token (required on every transport, SPEC.md section 2) lives outside the working
+            # directory, so that the directory must stay empty but for the socket.
+            token = os.path.join(secrets, "session.token")
+            with open(os.open(token, os.O_WRONLY | os.O_CREAT, 0o600), "w", encoding="ascii") as f:
+                f.write("no-out-test-token\n")
             dem = subprocess.Popen([os.path.join(BIN, "dem_server"), "--listen", address, "--scene", SCENE,
-                                    "--io-timeout", "20"], cwd=cwd, stdout=subprocess.DEVNULL,
+                                    "--token-file", token, "--io-timeout", "20"], cwd=cwd, stdout=subprocess.DEVNULL,
                                    stderr=subprocess.PIPE, text=True)
             fdm = subprocess.run([os.path.join(BIN, "fdm_server"), "--connect", address, "--scene", SCENE,
-                                  "--io-timeout", "20"], cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                 text=True, timeout=120)
+                                  "--token-file", token, "--io-timeout", "20"], cwd=cwd, stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.PIPE, text=True, timeout=120)
             _, dem_err = dem.communicate(timeout=60)
             self.assertEqual(fdm.returncode, 0, fdm.stderr[-2000:])
             self.assertEqual(dem.returncode, 0, dem_err[-2000:])

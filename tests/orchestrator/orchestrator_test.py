@@ -625,7 +625,8 @@ class ServerValidationTest(ScratchTestCase):
 
 class TableOwnershipTest(ScratchTestCase):
     """Every table of a scenario has one owner: a side (`SERVER validate --print-owned-tables`), the
-    orchestrator (title, [quick], ...) or the shared list ([cell], [loading], [coupling])."""
+    orchestrator (title, [quick], ...) or the shared list (empty today: the FDM side owns [cell], [loading] and
+    [coupling], which it alone reads)."""
 
     def check_refused(self, scenario, needles, env=None, also_run=False):
         bin_dir = self.fake_bin_dir()
@@ -641,7 +642,7 @@ class TableOwnershipTest(ScratchTestCase):
 
     def test_owned_tables_pass(self):
         bin_dir = self.fake_bin_dir()
-        scene = self.write_scenario('title = "t"\n[dem]\na = 1\n[fdm.grid]\nb = 2\n[cell]\nheight = 1.0\n'
+        scene = self.write_scenario('title = "t"\n[dem]\na = 1\n[fdm.grid]\nb = 2\n'
                                     '[quick]\n"dem.a" = 2\n')
         done = self.demfdm("validate", scene, "--bin-dir", bin_dir, "--quick")
         self.assertEqual(done.returncode, 0, done.stderr)
@@ -658,10 +659,9 @@ class TableOwnershipTest(ScratchTestCase):
         owners = json.dumps({"dem": ["dem", "fdm.grid"], "fdm": ["fdm"]})
         self.check_refused("[fdm.grid]\nzones = 4\n", ["table 'fdm.grid' is owned by both dem_server and fdm_server"],
                            env={"FAKE_OWNED_TABLES": owners})
-        # A side may not own a shared table: the other side may read keys there it does not know.
-        owners = json.dumps({"dem": ["dem"], "fdm": ["fdm", "cell"]})
-        self.check_refused("[cell]\nheight = 1.0\n",
-                           ["table 'cell' is owned by both fdm_server and the orchestrator's shared list"],
+        # A whole table claimed by both sides: each would refuse the other's keys.
+        owners = json.dumps({"dem": ["dem", "cell"], "fdm": ["fdm", "cell"]})
+        self.check_refused("[cell]\nheight = 1.0\n", ["table 'cell' is owned by both dem_server and fdm_server"],
                            env={"FAKE_OWNED_TABLES": owners})
 
     def test_part_of_a_table_owned_leaves_the_rest_unowned(self):
@@ -843,11 +843,12 @@ class RealServerTest(ScratchTestCase):
         import demfdm_orchestrator.server_validation as server_validation
         code, owned = self.owned_tables("fdm_server")
         self.assertEqual(code, 0)
-        self.assertIn("clay", owned)
+        for table in ("clay", "cell", "loading", "coupling"):
+            self.assertIn(table, owned)
         for name in owned:
             self.assertNotIn(name.split(".")[0], server_validation.SHARED_TABLES + server_validation.ORCHESTRATOR_TABLES)
-        # An unknown key in an owned table is refused by fdm_server itself; the same key in a shared table is not.
-        for table, refused in (("clay", True), ("loading", False)):
+        # An unknown key in an owned table is refused by fdm_server itself: a typo in [loading] is named too.
+        for table, refused in (("clay", True), ("loading", True), ("coupling", True)):
             scene = self.scenario("stone_column_unit_cell.toml", {})
             with open(scene, "a", encoding="utf-8") as f:
                 f.write(f"\n[{table}.probe]\nunknown_probe_key = 1\n")

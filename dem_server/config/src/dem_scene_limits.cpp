@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "demfdm/unit_cell/unit_cell_dimensions.hpp"
+#include "demfdm/common/scenario_error.hpp"
 #include "demfdm/dem/gradation.hpp"
 
 namespace demfdm::dem_config {
@@ -20,8 +22,17 @@ void check_dem_scene_limits(const ScenarioTable& root, const CoupledDemScene& sc
   const char* min_key = sieve ? "sieve_size" : "radius_min";
   const char* max_key = sieve ? "sieve_size" : "radius_max";
 
+  // [cell] is the FDM side's table: a cell it cannot read is its error to report, and then there is no bore to
+  // check the grains against here.
+  std::optional<UnitCellDimensions> readable_cell;
   if (root.contains("cell")) {
-    const UnitCellDimensions cell = read_unit_cell_dimensions(root.table("cell"));
+    try {
+      readable_cell = read_unit_cell_dimensions(root.table("cell"));
+    } catch (const ScenarioError&) {
+    }
+  }
+  if (readable_cell) {
+    const UnitCellDimensions& cell = *readable_cell;
     const double b = cell.plane_strain.column_half_width;
     if (cell.has_column() && b > 0.0) {
       // Each radius on its own key: radius_min = 1e308 is radius_min's fault, not radius_max's.

@@ -8,10 +8,11 @@
 namespace demfdm::fdm_config {
 namespace {
 
-// The tables whose every key this reader checks (unknown keys refused). The shared ones, [cell], [loading],
-// [coupling], are the orchestrator's (scripts/demfdm_orchestrator/server_validation.py): here only the keys
-// read are checked, since the DEM side may read others there.
-constexpr std::array<std::string_view, 1> kOwnedTables{"clay"};
+// The tables whose every key this reader checks (unknown keys refused, so a typo in any of them is named).
+// [cell], [loading] and [coupling] are read by this side alone (the DEM side gets what it needs of them through
+// the protocol's interface definition; it reads [cell] only to check its gradation against the bore), so this
+// side owns them (scripts/demfdm_orchestrator/server_validation.py checks each table has one owner).
+constexpr std::array<std::string_view, 4> kOwnedTables{"clay", "cell", "loading", "coupling"};
 
 }  // namespace
 
