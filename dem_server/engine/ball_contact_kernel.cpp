@@ -89,7 +89,8 @@ struct BallContactKernel {
           vt -= omega[i] * ci + omega[j] * cj;
         }
         const double fs_old = shear_force[p];
-        const CappedSpring fs = capped_spring_update(fs_old, pp.ks, vt, dt, shear_limit(pp, fn_elastic));
+        const double trial = spring_trial(fs_old, pp.ks, vt, dt);
+        const CappedSpring fs = coulomb_cap(trial, shear_limit(pp, fn_elastic));
         if constexpr (F.energy) {
           if (fs.sliding) friction_loss += slip_dissipation(fs_old, fs, pp.ks);
         }
@@ -113,8 +114,8 @@ struct BallContactKernel {
         const double rbar = rolling_radius(radius[i], radius[j], rsum);
         const double kr = rolling_stiffness(pp, rbar);
         const double mr_old = rolling_moment[p];
-        const CappedSpring mr =
-            capped_spring_update(mr_old, kr, omega[j] - omega[i], dt, rolling_limit(pp, rbar, fn_elastic));
+        const double trial = spring_trial(mr_old, kr, omega[j] - omega[i], dt);
+        const CappedSpring mr = coulomb_cap(trial, rolling_limit(pp, rbar, fn_elastic));
         if constexpr (F.energy) {
           if (mr.sliding && kr > 0.0) friction_loss += slip_dissipation(mr_old, mr, kr);
         }

@@ -164,7 +164,8 @@ struct WallContactKernel {
       if constexpr (F.shear) {
         double vt = -dvx * ny + dvy * nx;
         if constexpr (F.rotation) vt -= balls.omega[b] * lever;
-        const CappedSpring fs = capped_spring_update(shear, pp.ks, vt, dt, shear_limit(pp, fn_elastic));
+        const double trial = spring_trial(shear, pp.ks, vt, dt);
+        const CappedSpring fs = coulomb_cap(trial, shear_limit(pp, fn_elastic));
         if constexpr (F.energy) {
           if (fs.sliding) result.friction_dissipation += slip_dissipation(shear, fs, pp.ks);
         }
@@ -185,8 +186,8 @@ struct WallContactKernel {
       double ball_moment = F.rotation ? -lever * ft : 0.0;
       if constexpr (F.rolling && F.rotation) {
         const double kr = rolling_stiffness(pp, r);  // Rbar = r against a wall
-        const CappedSpring mr =
-            capped_spring_update(rolling, kr, balls.omega[b], dt, rolling_limit(pp, r, fn_elastic));
+        const double trial = spring_trial(rolling, kr, balls.omega[b], dt);
+        const CappedSpring mr = coulomb_cap(trial, rolling_limit(pp, r, fn_elastic));
         if constexpr (F.energy) {
           if (mr.sliding && kr > 0.0) result.friction_dissipation += slip_dissipation(rolling, mr, kr);
         }

@@ -35,19 +35,23 @@ inline double dashpot_dissipation(double c, double speed, double dt) { return c 
 
 // Tangential and rolling: an incremental spring with a Coulomb cap (PFC2D linear model's shear force and
 // rrlinear's rolling moment alike): trial = old - k * rate * dt with the relative rate at v(t - dt/2), then
-// |value| <= limit; the contact slides where the trial exceeds the limit.
+// |value| <= limit; the contact slides where the trial exceeds the limit. Two pieces, so that a kernel computes
+// the limit after the trial as it always did (GCC schedules the loop by source order; the other order costs
+// instructions in the rolling kernel).
+inline double spring_trial(double old, double stiffness, double rate, double dt) { return old - stiffness * rate * dt; }
+
 struct CappedSpring {
   double trial = 0.0;  // the elastic update before the cap
   double value = 0.0;  // the capped value, the new history
   bool sliding = false;
 };
 
-inline CappedSpring capped_spring_update(double old, double stiffness, double rate, double dt, double limit) {
+inline CappedSpring coulomb_cap(double trial, double limit) {
   CappedSpring s;
-  s.trial = old - stiffness * rate * dt;
-  s.value = s.trial;
-  if (std::fabs(s.trial) > limit) {
-    s.value = std::copysign(limit, s.trial);
+  s.trial = trial;
+  s.value = trial;
+  if (std::fabs(trial) > limit) {
+    s.value = std::copysign(limit, trial);
     s.sliding = true;
   }
   return s;
