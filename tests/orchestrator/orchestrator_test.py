@@ -840,6 +840,7 @@ class RealServerTest(ScratchTestCase):
         return done.returncode, done.stdout.split()
 
     def test_fdm_server_owns_the_tables_it_checks_and_no_shared_one(self):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(CONFIG.demfdm)))
         import demfdm_orchestrator.server_validation as server_validation
         code, owned = self.owned_tables("fdm_server")
         self.assertEqual(code, 0)
