@@ -6,7 +6,7 @@ set(demfdm_fault_env
   DEMFDM_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
   DEMFDM_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR})
 foreach(suite TwoRunsOneDirectory ResumeRefusedUntouched ResumedSummaries DiskFull NoTraceback RootCauseFirst
-              ValidationMatchesRun NoOutWritesNothing)
+              ValidationMatchesRun NoOutWritesNothing StepAboveCritical)
   add_test(NAME faults.${suite}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.py -v ${suite}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -385,5 +385,20 @@ class NoOutWritesNothing(unittest.TestCase):
             self.assertEqual(left, [])
 
 
+class StepAboveCritical(unittest.TestCase):
+    """SPEC.md 5.5 (1.2): a DEM side sent a step above its own limit does not run the cycle: ERROR malformed naming
+    both steps, exit 3 on both sides (it used to be exit 1, a numerical failure of the DEM side)."""
+
+    def test_refused_as_the_peers_error(self):
+        scene = scene_variant("faults_step_above_critical.toml", "[coupling]\n", "[coupling]\ntime_step_safety = 3.0\n")
+        out = fresh("faults_step_above_critical")
+        p = run_cell(out, scene)
+        assert_no_traceback(self, p)
+        self.assertEqual(p.returncode, 3, p.stderr[-3000:])
+        self.assertRegex(p.stderr, r"first failure: the DEM side .*exit 3 .*time step \S+ s exceeds the critical time step")
+        with open(os.path.join(out, "fdm.log")) as f:
+            self.assertIn("peer reported malformed", f.read())
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -20,6 +20,7 @@
 #include "demfdm/dem/gradation.hpp"
 #include "demfdm/dem/inertial_number.hpp"
 #include "demfdm/dem/instability_error.hpp"
+#include "demfdm/protocol/protocol_error.hpp"
 
 namespace demfdm::dem_coupled {
 
@@ -189,7 +190,14 @@ void CoupledDemSide::resume_from_checkpoint(const protocol::InterfaceDefinition&
 void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::CycleForces& out) {
   if (in.has_positions) interface_->reset_node_positions(in.x, in.y);
   interface_->set_node_velocities(in.vx, in.vy);
-  interface_->step(in.time_step);
+  try {
+    interface_->step(in.time_step);
+  } catch (const dem::TimestepRefusedError& e) {
+    // SPEC.md 5.5: a step above this side's own limit (dem.force_timestep = false) is the peer breaking a MUST,
+    // not a numerical failure here: ERROR malformed naming both steps, exit 3. The cycle is not run.
+    throw protocol::ProtocolError(protocol::ErrorCode::kMalformed,
+                                  fmt::format("CYCLE_VELOCITIES: {}", e.what()), in.cycle);
+  }
   interface_->segment_loads(out.fx, out.fy, out.moment);
   out.has_stiffness = stiffness_;
   if (stiffness_) {
