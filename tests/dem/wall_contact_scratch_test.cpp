@@ -78,6 +78,14 @@ TEST(WallContactScratch, CycleWithoutRebuildAllocatesNothing) {
   EXPECT_GT(m.last_cycle().wall_contacts, 20u);
 }
 
+// The replaced operator new is the one this binary uses, so the zero counts above can fail.
+TEST(WallContactScratch, CounterSeesAllocations) {
+  const std::size_t before = allocation_count.load();
+  std::vector<double> grown;
+  grown.reserve(16);
+  EXPECT_EQ(allocation_count.load() - before, 1u);
+}
+
 // Every feature set maps to its own instantiation, and rolling resistance, acting on spins, is off without rotation.
 TEST(ContactFeatureDispatch, IndexRoundTrips) {
   for (std::size_t index = 0; index < kContactFeatureCombinations; ++index) {
