@@ -103,20 +103,44 @@ std::string attribute_xml(std::string_view h5_file, const XdmfAttribute& attribu
   return xml;
 }
 
-std::string document_head(std::string_view series_name) {
-  return fmt::format(
-      "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-      "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-      "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n"
-      "  <Domain>\n"
-      "    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
-      xml_escape(series_name));
+constexpr const char* kDocumentOpen =
+    "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+    "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+    "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n"
+    "  <Domain>\n";
+constexpr const char* kDocumentClose =
+    "  </Domain>\n"
+    "</Xdmf>\n";
+
+std::string collection_open(std::string_view series_name) {
+  return fmt::format("    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+                     xml_escape(series_name));
 }
 
-const char* document_tail() {
-  return "    </Grid>\n"
-         "  </Domain>\n"
-         "</Xdmf>\n";
+constexpr const char* kCollectionClose = "    </Grid>\n";
+
+std::string document_head(std::string_view series_name) { return kDocumentOpen + collection_open(series_name); }
+
+std::string document_tail() { return std::string(kCollectionClose) + kDocumentClose; }
+
+// One uniform grid of cells given by their node indices (`topology_tag`: the opening Topology element), its
+// node positions and its node and cell attributes.
+std::string connected_grid_xml(std::string_view h5_file, std::string_view series_name, std::size_t index, double time,
+                               const std::string& topology_tag, const XdmfDataRef& cells_ref,
+                               const XdmfDataRef& positions, const std::vector<XdmfAttribute>& attributes) {
+  const std::uint64_t nodes = positions.dims[0];
+  const std::uint64_t cells = cells_ref.dims[0];
+  std::string xml = fmt::format("      <Grid Name=\"{}_{:06d}\" GridType=\"Uniform\">\n", xml_escape(series_name), index);
+  xml += fmt::format("        <Time Value=\"{:.17g}\"/>\n", time);
+  xml += topology_tag;
+  xml += data_item(h5_file, cells_ref, "          ");
+  xml += "        </Topology>\n";
+  xml += fmt::format("        <Geometry GeometryType=\"{}\">\n", positions.dims[1] == 2 ? "XY" : "XYZ");
+  xml += data_item(h5_file, positions, "          ");
+  xml += "        </Geometry>\n";
+  for (const auto& attribute : attributes) xml += attribute_xml(h5_file, attribute, nodes, cells, true);
+  xml += "      </Grid>\n";
+  return xml;
 }
 
 }  // namespace
@@ -149,9 +173,9 @@ XdmfDataRef xdmf_data_ref(const H5File& file, std::string_view dataset_path) {
   return ref;
 }
 
-std::string particle_series_xdmf(std::string_view h5_file, std::string_view series_name,
-                                 const std::vector<XdmfParticleStep>& steps) {
-  std::string xml = document_head(series_name);
+std::string particle_series_collection(std::string_view h5_file, std::string_view series_name,
+                                       const std::vector<XdmfParticleStep>& steps) {
+  std::string xml = collection_open(series_name);
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const XdmfParticleStep& step = steps[i];
     check_ref(step.positions, "particle positions");
@@ -170,7 +194,45 @@ std::string particle_series_xdmf(std::string_view h5_file, std::string_view seri
     for (const auto& attribute : step.attributes) xml += attribute_xml(h5_file, attribute, count, count, false);
     xml += "      </Grid>\n";
   }
-  xml += document_tail();
+  xml += kCollectionClose;
+  return xml;
+}
+
+std::string particle_series_xdmf(std::string_view h5_file, std::string_view series_name,
+                                 const std::vector<XdmfParticleStep>& steps) {
+  return xdmf_document({particle_series_collection(h5_file, series_name, steps)});
+}
+
+std::string line_series_collection(std::string_view h5_file, std::string_view series_name,
+                                   const std::vector<XdmfLineStep>& steps) {
+  std::string xml = collection_open(series_name);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const XdmfLineStep& step = steps[i];
+    check_ref(step.node_positions, "line node positions");
+    check_ref(step.lines, "lines");
+    if (step.node_positions.dims.size() != 2 || (step.node_positions.dims[1] != 2 && step.node_positions.dims[1] != 3) ||
+        step.node_positions.number_type != XdmfNumberType::kFloat64) {
+      throw std::invalid_argument(fmt::format("XDMF line node positions '{}' must be Float64 with dims {{N, 2}} or "
+                                              "{{N, 3}}", step.node_positions.dataset_path));
+    }
+    if (step.lines.dims.size() != 2 || step.lines.dims[1] != 2 ||
+        (step.lines.number_type != XdmfNumberType::kInt64 && step.lines.number_type != XdmfNumberType::kInt32)) {
+      throw std::invalid_argument(fmt::format("XDMF lines '{}' must be integers with dims {{lines, 2}}",
+                                              step.lines.dataset_path));
+    }
+    xml += connected_grid_xml(h5_file, series_name, i, step.time,
+                              fmt::format("        <Topology TopologyType=\"Polyline\" NumberOfElements=\"{}\" "
+                                          "NodesPerElement=\"2\">\n", step.lines.dims[0]),
+                              step.lines, step.node_positions, step.attributes);
+  }
+  xml += kCollectionClose;
+  return xml;
+}
+
+std::string xdmf_document(const std::vector<std::string>& collections) {
+  std::string xml = kDocumentOpen;
+  for (const auto& c : collections) xml += c;
+  xml += kDocumentClose;
   return xml;
 }
 
@@ -191,18 +253,10 @@ std::string quad_grid_series_xdmf(std::string_view h5_file, std::string_view ser
       throw std::invalid_argument(fmt::format("XDMF grid quadrilaterals '{}' must be integers with dims {{cells, 4}}",
                                               step.quads.dataset_path));
     }
-    const std::uint64_t nodes = step.node_positions.dims[0];
-    const std::uint64_t cells = step.quads.dims[0];
-    xml += fmt::format("      <Grid Name=\"{}_{:06d}\" GridType=\"Uniform\">\n", xml_escape(series_name), i);
-    xml += fmt::format("        <Time Value=\"{:.17g}\"/>\n", step.time);
-    xml += fmt::format("        <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"{}\">\n", cells);
-    xml += data_item(h5_file, step.quads, "          ");
-    xml += "        </Topology>\n";
-    xml += "        <Geometry GeometryType=\"XY\">\n";
-    xml += data_item(h5_file, step.node_positions, "          ");
-    xml += "        </Geometry>\n";
-    for (const auto& attribute : step.attributes) xml += attribute_xml(h5_file, attribute, nodes, cells, true);
-    xml += "      </Grid>\n";
+    xml += connected_grid_xml(h5_file, series_name, i, step.time,
+                              fmt::format("        <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"{}\">\n",
+                                          step.quads.dims[0]),
+                              step.quads, step.node_positions, step.attributes);
   }
   xml += document_tail();
   return xml;

@@ -148,5 +148,37 @@ TEST(XdmfWriter, AtomicWriteReplacesTheFileWhole) {
   std::remove(path.c_str());
 }
 
+// The contact network and the walls: lines of two nodes with per-line attributes, in a document of several
+// collections beside the particles.
+TEST(XdmfWriter, LineSeriesBesideParticles) {
+  XdmfLineStep lines;
+  lines.time = 0.5;
+  lines.node_positions = {"/s/ends", {6, 2}};
+  lines.lines = {"/s/lines", {3, 2}, XdmfNumberType::kInt32};
+  lines.attributes.push_back({"normal_force", XdmfAttributeType::kScalar, XdmfCenter::kCell, {"/s/fn", {3}}});
+  const std::string xml = xdmf_document({particle_series_collection("run.h5", "balls", {particle_step(0.5, 0, 5)}),
+                                         line_series_collection("run.h5", "contacts", {lines})});
+  EXPECT_NE(xml.find("<Grid Name=\"balls\" GridType=\"Collection\" CollectionType=\"Temporal\">"), std::string::npos);
+  EXPECT_NE(xml.find("<Grid Name=\"contacts\" GridType=\"Collection\" CollectionType=\"Temporal\">"), std::string::npos);
+  EXPECT_NE(xml.find("<Topology TopologyType=\"Polyline\" NumberOfElements=\"3\" NodesPerElement=\"2\">"),
+            std::string::npos);
+  EXPECT_NE(xml.find("<Attribute Name=\"normal_force\" AttributeType=\"Scalar\" Center=\"Cell\">"), std::string::npos);
+  // One document: one Xdmf root and one Domain around both collections.
+  EXPECT_EQ(xml.find("<Domain>"), xml.rfind("<Domain>"));
+  // A single collection's document is what particle_series_xdmf has always written.
+  EXPECT_EQ(xdmf_document({particle_series_collection("run.h5", "p", {particle_step(0.0, 0, 5)})}),
+            particle_series_xdmf("run.h5", "p", {particle_step(0.0, 0, 5)}));
+
+  auto wrong_count = lines;
+  wrong_count.attributes[0].data.dims = {6};  // per node, not per line
+  EXPECT_THROW(line_series_collection("run.h5", "c", {wrong_count}), std::invalid_argument);
+  auto three_nodes = lines;
+  three_nodes.lines.dims = {3, 3};
+  EXPECT_THROW(line_series_collection("run.h5", "c", {three_nodes}), std::invalid_argument);
+  auto float_lines = lines;
+  float_lines.lines.number_type = XdmfNumberType::kFloat64;
+  EXPECT_THROW(line_series_collection("run.h5", "c", {float_lines}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace demfdm

@@ -9,3 +9,8 @@ include(GoogleTest)
 gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine TIMEOUT 120)
 # The shipped scenes are run by scene_files_test.cpp.
 target_compile_definitions(dem_tests PRIVATE DEMFDM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+# ParaView sees the column as the force-chain plots do: dem.xmf's balls, contact network and walls against dem.h5.
+add_test(NAME dem.XdmfContactNetwork
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_dem_xmf.py $<TARGET_FILE:dem_server>
+          ${CMAKE_SOURCE_DIR}/scenarios/dem_column_in_box.toml ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dem.XdmfContactNetwork PROPERTIES LABELS system TIMEOUT 180)

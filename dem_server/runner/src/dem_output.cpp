@@ -63,6 +63,28 @@ void DemOutput::write_snapshot(const dem::Model& model) {
   file_.write_dataset(g + "/contacts/shear_force", c.shear_force);
   file_.set_string_attribute(g + "/contacts", "second_meaning",
                              "ball id, or for with_wall = 1 the wall feature: 2 s = segment s, 2 v + 1 = node v");
+  // The contact network as lines for ParaView, as the force-chain plots draw it: from the first ball's centre to
+  // the second's, or to the contact point on the wall; line k joins ends 2k and 2k + 1.
+  std::vector<double> ends(4 * nc);
+  std::vector<std::int32_t> lines(2 * nc);
+  for (std::size_t k = 0; k < nc; ++k) {
+    const std::uint32_t i = c.first[k];
+    ends[4 * k] = b.x[i];
+    ends[4 * k + 1] = b.y[i];
+    if (c.with_wall[k]) {
+      ends[4 * k + 2] = c.point_x[k];
+      ends[4 * k + 3] = c.point_y[k];
+    } else {
+      ends[4 * k + 2] = b.x[c.second[k]];
+      ends[4 * k + 3] = b.y[c.second[k]];
+    }
+    lines[2 * k] = static_cast<std::int32_t>(2 * k);
+    lines[2 * k + 1] = static_cast<std::int32_t>(2 * k + 1);
+  }
+  if (nc > 0) {
+    file_.write_dataset(g + "/contacts/line_ends", ends, {2 * nc, 2});
+    file_.write_dataset(g + "/contacts/lines", lines, {nc, 2});
+  }
 
   const dem::WallSystem& w = model.walls();
   const std::size_t nn = w.nodes.size(), ns = w.segment_count();
@@ -94,8 +116,34 @@ void DemOutput::write_snapshot(const dem::Model& model) {
   step.attributes.push_back({"omega", XdmfAttributeType::kScalar, XdmfCenter::kNode, xdmf_data_ref(file_, g + "/balls/omega")});
   step.attributes.push_back({"id", XdmfAttributeType::kScalar, XdmfCenter::kNode, xdmf_data_ref(file_, g + "/balls/id")});
   steps_.push_back(std::move(step));
-  write_text_file_atomically((std::filesystem::path(out_dir_) / "dem.xmf").string(),
-                             particle_series_xdmf("dem.h5", "balls", steps_));
+  if (nc > 0) {
+    XdmfLineStep network;
+    network.time = model.time();
+    network.node_positions = xdmf_data_ref(file_, g + "/contacts/line_ends");
+    network.lines = xdmf_data_ref(file_, g + "/contacts/lines");
+    for (const char* name : {"normal_force", "shear_force", "with_wall"}) {
+      network.attributes.push_back({name, XdmfAttributeType::kScalar, XdmfCenter::kCell,
+                                    xdmf_data_ref(file_, g + "/contacts/" + name)});
+    }
+    contact_steps_.push_back(std::move(network));
+  }
+  if (ns > 0) {
+    XdmfLineStep walls;
+    walls.time = model.time();
+    walls.node_positions = xdmf_data_ref(file_, g + "/walls/node_position");
+    walls.lines = xdmf_data_ref(file_, g + "/walls/segment_nodes");
+    walls.attributes.push_back({"force", XdmfAttributeType::kVector, XdmfCenter::kCell,
+                                xdmf_data_ref(file_, g + "/walls/force")});
+    walls.attributes.push_back({"moment", XdmfAttributeType::kScalar, XdmfCenter::kCell,
+                                xdmf_data_ref(file_, g + "/walls/moment")});
+    walls.attributes.push_back({"segment_group", XdmfAttributeType::kScalar, XdmfCenter::kCell,
+                                xdmf_data_ref(file_, g + "/walls/segment_group")});
+    wall_steps_.push_back(std::move(walls));
+  }
+  std::vector<std::string> collections{particle_series_collection("dem.h5", "balls", steps_)};
+  if (!contact_steps_.empty()) collections.push_back(line_series_collection("dem.h5", "contacts", contact_steps_));
+  if (!wall_steps_.empty()) collections.push_back(line_series_collection("dem.h5", "walls", wall_steps_));
+  write_text_file_atomically((std::filesystem::path(out_dir_) / "dem.xmf").string(), xdmf_document(collections));
   ++snapshot_count_;
 }
 

@@ -55,6 +55,24 @@ struct XdmfQuadGridStep {
   std::vector<XdmfAttribute> attributes;
 };
 
+// One snapshot of a set of straight lines (Polyline topology, two nodes per element): contact force chains drawn
+// between the two bodies of each contact, or wall segments. Cell attributes are per line.
+struct XdmfLineStep {
+  double time = 0.0;
+  XdmfDataRef node_positions;  // {nodes, 2} or {nodes, 3}, Float64
+  XdmfDataRef lines;           // {lines, 2}, integer node indices (0-based)
+  std::vector<XdmfAttribute> attributes;
+};
+
+// One temporal collection (`<Grid CollectionType="Temporal">`) named `series_name`, for a document holding
+// several side by side (xdmf_document): ParaView opens each as a block of one multiblock dataset.
+std::string particle_series_collection(std::string_view h5_file, std::string_view series_name,
+                                       const std::vector<XdmfParticleStep>& steps);
+std::string line_series_collection(std::string_view h5_file, std::string_view series_name,
+                                   const std::vector<XdmfLineStep>& steps);
+// The XDMF document around the given collections.
+std::string xdmf_document(const std::vector<std::string>& collections);
+
 // A whole XDMF document holding one temporal collection named `series_name` with one uniform grid per step.
 // Throws std::invalid_argument for inconsistent dims (e.g. an attribute whose length matches neither the
 // point nor the cell count).

@@ -35,7 +35,11 @@ class DemOutput {
   std::string out_dir_;
   H5File file_;
   std::unique_ptr<HistoryWriter> history_;
+  // dem.xmf: the balls, the contact network (a line per contact, its forces on the line) and the walls, per
+  // snapshot, as three collections ParaView opens side by side (a snapshot without contacts has no network).
   std::vector<XdmfParticleStep> steps_;
+  std::vector<XdmfLineStep> contact_steps_;
+  std::vector<XdmfLineStep> wall_steps_;
   std::uint64_t snapshot_count_ = 0;
 };
 
