@@ -2,6 +2,8 @@
 // and coupled scenes, the refused spellings of earlier versions, and which tables the reader checks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <string>
 
 #include "demfdm/common/scenario_error.hpp"
@@ -138,17 +140,26 @@ TEST(material_keys, the_reader_refuses_unknown_keys_of_its_own_table_only) {
     read_unit_cell_scene(ScenarioTable::from_string(unit_cell_scene("mohr_coulomb", mc + "\ncohesoin = 1.0"), "t.toml"));
   });
   EXPECT_NE(typo.find("unknown key 'clay.mohr_coulomb.cohesoin'"), std::string::npos) << typo;
-  // A key the DEM side may read in the shared [loading], and another side's table, are left alone.
-  EXPECT_NO_THROW(read_unit_cell_scene(ScenarioTable::from_string(
-      unit_cell_scene("mohr_coulomb", mc, "plate_speed_of_the_dem_side = 1.0\n[dem]\nanything = 1\n"), "t.toml")));
-  // A key it reads in a shared table is still checked.
+  // [loading] is the FDM side's too (the DEM side reads none of it in a run): a typo there is named; another
+  // side's table is left alone.
+  const std::string loading = error_of([&] {
+    read_unit_cell_scene(ScenarioTable::from_string(
+        unit_cell_scene("mohr_coulomb", mc, "ramp_setlement = 0.001\n[dem]\nanything = 1\n"), "t.toml"));
+  });
+  EXPECT_NE(loading.find("unknown key 'loading.ramp_setlement'"), std::string::npos) << loading;
+  EXPECT_NO_THROW(read_unit_cell_scene(
+      ScenarioTable::from_string(unit_cell_scene("mohr_coulomb", mc, "[dem]\nanything = 1\n"), "t.toml")));
+  // A key it reads is checked against its range as well.
   const std::string range = error_of([&] {
     read_unit_cell_scene(ScenarioTable::from_string(unit_cell_scene("mohr_coulomb", mc, "[coupling]\nmode = \"x\"\n"),
                                                     "t.toml"));
   });
   EXPECT_NE(range.find("key 'coupling.mode'"), std::string::npos) << range;
-  ASSERT_EQ(unit_cell_owned_tables().size(), 1u);
-  EXPECT_EQ(unit_cell_owned_tables()[0], "clay");
+  const auto owned = unit_cell_owned_tables();
+  ASSERT_EQ(owned.size(), 4u);
+  for (const std::string_view table : {"clay", "cell", "loading", "coupling"}) {
+    EXPECT_NE(std::find(owned.begin(), owned.end(), table), owned.end()) << table;
+  }
 }
 
 }  // namespace
