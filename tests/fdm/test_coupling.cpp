@@ -56,6 +56,33 @@ TEST(unit_cell_mesh, end_bearing_interface_runs_down_the_column_side) {
   EXPECT_TRUE(mesh.axis_nodes.empty());
 }
 
+// The interface is the column side from the top down (x = b, y falling from H to the tip), then the base from
+// the side inward (y = tip, x falling from b to 0): every node once, on graded lines in both directions.
+TEST(unit_cell_mesh, interface_nodes_run_down_the_side_then_in_along_the_base) {
+  const UnitCellMesh mesh =
+      make_unit_cell_mesh({.column_half_width = 0.05, .cell_half_width = 0.15, .height = 0.4, .column_length = 0.3,
+                           .zones_across = 9, .across_ratio = 1.3, .zones_along_column = 14, .along_ratio = 1.2,
+                           .zones_below_tip = 5, .zones_under_column = 4});
+  ASSERT_EQ(mesh.interface_nodes.size(), 15u + 4u);
+  const double tol = 1e-12;
+  for (std::size_t k = 0; k < mesh.interface_nodes.size(); ++k) {
+    const std::int32_t id = mesh.interface_nodes[k];
+    if (k < 15) {
+      EXPECT_NEAR(mesh.grid.x[id], 0.05, tol) << k;
+      if (k == 0) {
+        EXPECT_NEAR(mesh.grid.y[id], 0.4, tol);
+      } else {
+        EXPECT_LT(mesh.grid.y[id], mesh.grid.y[mesh.interface_nodes[k - 1]]) << k;
+      }
+    } else {
+      EXPECT_NEAR(mesh.grid.y[id], 0.1, tol) << k;
+      EXPECT_LT(mesh.grid.x[id], mesh.grid.x[mesh.interface_nodes[k - 1]]) << k;
+    }
+  }
+  EXPECT_NEAR(mesh.grid.y[mesh.interface_nodes[14]], 0.1, tol);
+  EXPECT_NEAR(mesh.grid.x[mesh.interface_nodes.back()], 0.0, tol);
+}
+
 TEST(unit_cell_mesh, floating_column_interface_turns_along_the_base) {
   const UnitCellMesh mesh =
       make_unit_cell_mesh({.column_half_width = 0.05, .cell_half_width = 0.15, .height = 0.4, .column_length = 0.3,

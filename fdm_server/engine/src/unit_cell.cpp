@@ -31,21 +31,20 @@ UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& g) {
   mesh.grid = make_structured_grid(x_lines, y_lines, [&](std::int32_t i, std::int32_t j) { return i >= nu || j < nb; });
   const Grid& grid = mesh.grid;
   const double tol = 1e-9 * B;
-  // Column side, top down.
+  // Column side, top down: the nodes on x = b, found in one pass over the grid, then row by row (a pass over
+  // the whole grid per row made the set-up quadratic: 2000 x 4000 zones took minutes before connecting).
+  const std::vector<std::int32_t> on_side = nodes_where(grid, [&](double x, double) { return std::abs(x - b) <= tol; });
   for (std::size_t j = y_lines.size(); j-- > static_cast<std::size_t>(nb);) {
-    for (std::int32_t id : nodes_where(grid, [&](double x, double y) {
-           return std::abs(x - b) <= tol && std::abs(y - y_lines[j]) <= tol;
-         })) {
-      mesh.interface_nodes.push_back(id);
+    for (std::int32_t id : on_side) {
+      if (std::abs(grid.y[id] - y_lines[j]) <= tol) mesh.interface_nodes.push_back(id);
     }
   }
   const std::size_t side_count = mesh.interface_nodes.size();
   if (floating) {
+    const std::vector<std::int32_t> at_tip = nodes_where(grid, [&](double, double y) { return std::abs(y - tip) <= tol; });
     for (std::size_t i = static_cast<std::size_t>(nu); i-- > 0;) {
-      for (std::int32_t id : nodes_where(grid, [&](double x, double y) {
-             return std::abs(x - x_lines[i]) <= tol && std::abs(y - tip) <= tol;
-           })) {
-        mesh.interface_nodes.push_back(id);
+      for (std::int32_t id : at_tip) {
+        if (std::abs(grid.x[id] - x_lines[i]) <= tol) mesh.interface_nodes.push_back(id);
       }
     }
   }
