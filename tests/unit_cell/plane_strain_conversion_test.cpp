@@ -25,6 +25,17 @@ TEST(PlaneStrainConversion, SivakumarCellAreaRatios) {
   EXPECT_NEAR(area_replacement_ratio(wide_ps), 0.04, 1e-15);
 }
 
+TEST(PlaneStrainConversion, ColumnWidthCellKeepsRcAndTheAreaRatio) {
+  for (const double r_c : {0.02, 0.03, 0.05}) {
+    const AxisymmetricUnitCell cell{kSivakumarCellRadius, r_c};
+    const PlaneStrainUnitCell ps = column_width_plane_strain_cell(cell);
+    EXPECT_EQ(ps.column_half_width, r_c);
+    EXPECT_NEAR(ps.cell_half_width, kSivakumarCellRadius * kSivakumarCellRadius / r_c, 1e-15);
+    EXPECT_NEAR(area_replacement_ratio(ps), area_replacement_ratio(cell), 1e-15);
+  }
+  EXPECT_THROW(column_width_plane_strain_cell({0.15, 0.15}), std::invalid_argument);
+}
+
 TEST(PlaneStrainConversion, AreaRatioPreservedForAnyWidth) {
   for (const double r_c : {0.01, 0.05, 0.1, 0.149}) {
     const AxisymmetricUnitCell cell{0.15, r_c};

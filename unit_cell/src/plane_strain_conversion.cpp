@@ -57,6 +57,12 @@ PlaneStrainUnitCell equal_area_ratio_plane_strain_cell(const AxisymmetricUnitCel
   return {cell_half_width, a_s * cell_half_width};
 }
 
+PlaneStrainUnitCell column_width_plane_strain_cell(const AxisymmetricUnitCell& cell) {
+  // b_c = r_c, B = b_c / a_s = R^2 / r_c (computed as R (R / r_c) to keep R = r_c n exact for whole n).
+  check_cell(cell);
+  return {cell.cell_radius * (cell.cell_radius / cell.column_radius), cell.column_radius};
+}
+
 AxisymmetricUnitCell equal_area_ratio_axisymmetric_cell(const PlaneStrainUnitCell& cell, double cell_radius) {
   const double a_s = area_replacement_ratio(cell);
   check_length("radius R", cell_radius);

@@ -10,6 +10,20 @@ UnitCellDimensions read_unit_cell_dimensions(const ScenarioTable& cell) {
   d.height = cell.real("height", RealRange::positive());
   d.column_length = cell.real("column_length", d.height, RealRange::closed(0.0, d.height));
   d.thickness = cell.real("thickness", 1.0, RealRange::positive());
+  d.conversion = cell.string("conversion", "cell_radius", {"cell_radius", "column_width"}) == "column_width"
+                     ? PlaneStrainConversion::kColumnWidth
+                     : PlaneStrainConversion::kCellRadius;
+  if (d.conversion == PlaneStrainConversion::kColumnWidth) {
+    if (cell.contains("half_width")) {
+      throw cell.error("half_width", "is set by conversion = \"column_width\" (B = r_c / a_s); remove it, or use "
+                                     "conversion = \"cell_radius\" to choose B");
+    }
+    d.axisymmetric.column_radius = cell.real("column_radius", RealRange::open(0.0, d.axisymmetric.cell_radius));
+    d.plane_strain = column_width_plane_strain_cell(d.axisymmetric);
+    d.area_ratio = area_replacement_ratio(d.axisymmetric);
+    if (!d.has_column()) d.plane_strain.column_half_width = 0.0;
+    return d;
+  }
   const double half_width = cell.real("half_width", d.axisymmetric.cell_radius, RealRange::positive());
   if (d.has_column()) {
     d.axisymmetric.column_radius =

@@ -35,6 +35,10 @@ double area_replacement_ratio(const PlaneStrainUnitCell& cell);
 PlaneStrainUnitCell equal_area_ratio_plane_strain_cell(const AxisymmetricUnitCell& cell);
 // Same a_s with a chosen half-width B: b_c = a_s B.
 PlaneStrainUnitCell equal_area_ratio_plane_strain_cell(const AxisymmetricUnitCell& cell, double cell_half_width);
+// The conversion that keeps the column's real width (Tan, Tjahyono & Oo 2008 discuss it beside B = R): b_c = r_c
+// and B = r_c / a_s = R^2 / r_c, the same a_s. The exact elastic plane-strain unit cell depends on a_s alone, so
+// the composite stiffness is that of the B = R cell; the column keeps as many grains across as the laboratory's.
+PlaneStrainUnitCell column_width_plane_strain_cell(const AxisymmetricUnitCell& cell);
 // Inverse: the axisymmetric cell of radius R with the same a_s, r_c = R sqrt(b_c / B).
 AxisymmetricUnitCell equal_area_ratio_axisymmetric_cell(const PlaneStrainUnitCell& cell, double cell_radius);
 

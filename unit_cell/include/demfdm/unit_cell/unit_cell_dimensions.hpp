@@ -6,7 +6,10 @@ namespace demfdm {
 
 // The [cell] table of a coupled unit-cell scenario, read by both sides: the laboratory (axisymmetric) cell and
 // its equivalent plane-strain cell (plane_strain_conversion.hpp: equal area replacement ratio, Hird et al. 1992).
+enum class PlaneStrainConversion { kCellRadius, kColumnWidth };
+
 struct UnitCellDimensions {
+  PlaneStrainConversion conversion = PlaneStrainConversion::kCellRadius;
   AxisymmetricUnitCell axisymmetric;  // R, r_c
   PlaneStrainUnitCell plane_strain;   // B, b_c = a_s B
   double area_ratio = 0.0;            // a_s
@@ -23,7 +26,10 @@ struct UnitCellDimensions {
 //   height           H (m)             > 0
 //   column_length    L (m)             0 <= L <= H (0: untreated clay; default H)
 //   thickness        t (m)             > 0 (default 1)
-//   half_width       B (m)             > 0 (default R)
+//   conversion       "cell_radius" (default: B = half_width, b_c = a_s B) or "column_width" (b_c = r_c,
+//                    B = r_c / a_s; half_width is then not a key): both keep a_s (plane_strain_conversion.hpp)
+//   half_width       B (m)             > 0 (default R), with conversion = "cell_radius"
+// With "column_width" and column_length = 0 (an untreated cell), column_radius is still read: it sets B.
 // Errors name the file, the key, the value and what is allowed.
 UnitCellDimensions read_unit_cell_dimensions(const ScenarioTable& cell);
 
