@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -56,7 +57,16 @@ void CoupledDemSide::build_model_and_column(const protocol::InterfaceDefinition&
   for (auto k : d.segment_boundary) g.segment_boundary.push_back(static_cast<dem::InterfaceBoundary>(k));
   interface_ = std::make_unique<dem::CouplingInterface>(*model_, g);
   random_ = std::make_unique<dem::RandomStream>(scene_.common.seed);
-  dem::build_column_in_interface(*model_, *interface_, g, scene_.column, *random_);
+  const dem::BuiltColumn built = dem::build_column_in_interface(*model_, *interface_, g, scene_.column, *random_);
+  // The column's size in grains, for the user (issue 12: at least 20 grains across the full column width 2 b):
+  // b is the interface's largest node x (the column side; the symmetry axis is x = 0).
+  double b = 0.0;
+  for (double x : d.node_x) b = std::max(b, x);
+  const double d_mean = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
+  std::fprintf(stderr, "column built: %zu particles, mean grain diameter %.3g mm, %.1f grains across the full "
+               "column width 2b = %.3g mm, largest overlap %.3g of a radius\n",
+               built.ball_count, 1e3 * d_mean, 2.0 * b / d_mean, 2e3 * b, built.max_overlap_ratio);
+  std::fflush(stderr);
 }
 
 protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::InterfaceDefinition& d, std::uint64_t accepted) {
