@@ -62,7 +62,7 @@ void CoupledDemSide::build_model_and_column(const protocol::InterfaceDefinition&
   // b is the interface's largest node x (the column side; the symmetry axis is x = 0).
   double b = 0.0;
   for (double x : d.node_x) b = std::max(b, x);
-  const double d_mean = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
+  const double d_mean = mean_diameter_;
   std::fprintf(stderr, "column built: %zu particles, mean grain diameter %.3g mm, %.1f grains across the full "
                "column width 2b = %.3g mm, largest overlap %.3g of a radius\n",
                built.ball_count, 1e3 * d_mean, 2.0 * b / d_mean, 2e3 * b, built.max_overlap_ratio);
@@ -71,13 +71,14 @@ void CoupledDemSide::build_model_and_column(const protocol::InterfaceDefinition&
 
 protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::InterfaceDefinition& d, std::uint64_t accepted) {
   stiffness_ = (accepted & protocol::capability::kNodeStiffness) != 0;
+  // The grains' mean diameter (the gradation's mid size): the column report's, the stiffness floor's spacing and
+  // the quasi-static check's d.
+  mean_diameter_ = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
   if (resume_) {
     resume_from_checkpoint(d);
   } else {
     build_model_and_column(d);
   }
-  // The grains' mean diameter (the gradation's mid size): the stiffness floor's spacing and the quasi-static check's d.
-  mean_diameter_ = dem::smallest_radius(scene_.common.gradation) + dem::largest_radius(scene_.common.gradation);
   // Floor of the stiffness reported per node: the stiffness the node would carry with its walls fully
   // covered by grains (kn_wall per grain diameter of tributary length). Without it a node whose first
   // contact forms is still light in the FDM's mass scaling when that contact's force arrives (one cycle late),
