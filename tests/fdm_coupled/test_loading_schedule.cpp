@@ -69,6 +69,54 @@ TEST(loading_schedule, without_a_ramp_the_footing_starts_at_full_speed) {
   EXPECT_EQ(*schedule.velocity(1, 1.0e-4), s.footing_velocity);
 }
 
+// loading.start_ratio_limit: the start ends in the cycle after both ratios are first noted below the limit with
+// the plate seated, not before the bore's release is over, and at settle_cycles at the latest (then not
+// converged); loading then begins at once (its ramp counted from there).
+fdm_config::LoadingSettings start_settings(std::int64_t settle_cycles) {
+  auto s = settings();
+  s.settle_cycles = settle_cycles;
+  s.release_cycles = 10;
+  s.start_ratio_limit = 1.0e-4;
+  return s;
+}
+
+TEST(loading_schedule, the_start_ends_on_equilibrium_after_the_release) {
+  const auto s = start_settings(100);
+  LoadingSchedule schedule(s);
+  const double dt = 1.0e-4;
+  for (std::uint64_t c = 1; c <= 40; ++c) {
+    const auto v = schedule.velocity(c, dt);
+    ASSERT_TRUE(v);
+    EXPECT_EQ(*v, 0.0) << c;
+    EXPECT_FALSE(schedule.loading()) << c;
+    schedule.advance(*v, dt);
+    if (c == 5) schedule.note_equilibrium(c, 1e-5, 1e-5, true);    // inside the release: does not count
+    if (c == 12) schedule.note_equilibrium(c, 1e-5, 1e-5, false);  // not seated
+    if (c == 20) schedule.note_equilibrium(c, 1e-5, 2e-4, true);   // the DEM side not yet
+    if (c == 30) schedule.note_equilibrium(c, 0.0, 1e-5, true);    // a ratio not measured
+    if (c == 40) schedule.note_equilibrium(c, 1e-5, 1e-5, true);
+  }
+  EXPECT_EQ(schedule.start_cycles(), -1);
+  EXPECT_GT(*schedule.velocity(41, dt), 0.0);
+  EXPECT_TRUE(schedule.loading());
+  EXPECT_EQ(schedule.start_cycles(), 40);
+  EXPECT_TRUE(schedule.start_converged());
+  // The ramp from the start's end: after one cycle v t / t_ramp.
+  const double t_ramp = 2.0 * s.ramp_settlement / s.footing_velocity;
+  EXPECT_NEAR(schedule.footing_velocity(), s.footing_velocity * dt / t_ramp, 1e-15);
+}
+
+TEST(loading_schedule, a_start_that_never_settles_ends_at_settle_cycles_unconverged) {
+  LoadingSchedule schedule(start_settings(50));
+  for (std::uint64_t c = 1; c <= 50; ++c) {
+    EXPECT_EQ(*schedule.velocity(c, 1.0e-4), 0.0);
+    schedule.note_equilibrium(c, 1e-3, 1e-3, true);
+  }
+  EXPECT_GT(*schedule.velocity(51, 1.0e-4), 0.0);
+  EXPECT_EQ(schedule.start_cycles(), 50);
+  EXPECT_FALSE(schedule.start_converged());
+}
+
 TEST(loading_schedule, checkpoint_state_round_trips) {
   const auto s = settings();
   LoadingSchedule a(s), b(s);

@@ -237,7 +237,10 @@ void CoupledDemSide::run_cycle(const protocol::CycleVelocities& in, protocol::Cy
   out.summary.plate_reaction_x = s.plate_reaction_x;
   out.summary.plate_reaction_y = s.plate_reaction_y;
   out.summary.max_overlap_ratio = s.max_overlap_ratio;
-  out.summary.unbalanced_force_ratio = s.unbalanced_force_ratio;
+  // Measured on history cycles only; between them the last measured value (SPEC.md 5.7), not a 0 the FDM side
+  // could read as equilibrium.
+  if (sample) unbalanced_force_ratio_ = s.unbalanced_force_ratio;
+  out.summary.unbalanced_force_ratio = unbalanced_force_ratio_;
   out.summary.kinetic_energy = s.kinetic_energy;
   out.summary.particle_count = s.particle_count;
   out.summary.contact_count = s.contact_count;

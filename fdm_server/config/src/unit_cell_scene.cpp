@@ -76,6 +76,23 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
   s.loading.target_settlement = loading.real("target_settlement", RealRange::open(0.0, 0.5 * s.cell.height));
   s.loading.footing_velocity = loading.real("footing_velocity", RealRange::open(0.0, 10.0));
   s.loading.settle_cycles = loading.integer("settle_cycles", 2000, IntegerRange::closed(0, 100'000'000));
+  s.loading.release_cycles = loading.integer("release_cycles", 0, IntegerRange::closed(0, 100'000'000));
+  // FLAC's static criterion is 1e-5; above 1e-2 a "start in equilibrium" would mean nothing.
+  s.loading.start_ratio_limit = loading.real("start_ratio_limit", 0.0, RealRange::closed(0.0, 1.0e-2));
+  // The column-only plate seeks the column's share of the bed's load before the test (seating_plate.hpp): by
+  // default the surcharge on the clay beside it. The whole-cell plate is rigid over clay and column alike.
+  const bool plate_on_column = s.loading.footing == Footing::column_only && s.cell.has_column();
+  if (!plate_on_column && loading.contains("seating_stress")) {
+    throw loading.error("seating_stress", "applies with loading.footing = \"column_only\" on a column (the "
+                                          "whole-cell plate and an untreated cell's strip start at rest)");
+  }
+  s.loading.seating_stress =
+      plate_on_column ? loading.real("seating_stress", s.loading.surcharge, RealRange::closed(0.0, 1.0e8)) : 0.0;
+  if (s.loading.release_cycles >= s.loading.settle_cycles && s.loading.release_cycles > 0) {
+    throw loading.error("release_cycles", fmt::format("= {} must be less than loading.settle_cycles = {} (the "
+                                                      "start's longest: the release is part of it)",
+                                                      s.loading.release_cycles, s.loading.settle_cycles));
+  }
   s.loading.ramp_settlement =
       loading.real("ramp_settlement", 0.0, RealRange::closed(0.0, s.loading.target_settlement));
   s.loading.hold_cycles = loading.integer("hold_cycles", 0, IntegerRange::closed(0, 100'000'000));

@@ -50,6 +50,31 @@ void place_footing(const fdm_config::UnitCellScene& scene, ClayUnitCell& cell) {
       zones_with_an_edge_on(grid, cell.footing_nodes.empty() ? cell.mesh.top_nodes : cell.footing_nodes);
 }
 
+// The column's pore water on the bore's face. The gravel drains freely, so the water in it stays hydrostatic
+// (the water table at the surface) while the clay's pore pressure changes: the face carries, besides the grains'
+// loads, the water's pressure rho_w g depth. Without it the clay's total stress at the face (sigma' plus its pore
+// pressure) would be met by the grains alone, overloading them by the water's share. One pressure edge per face
+// edge, at its midpoint's depth (exact for the resultant of a linear pressure).
+void load_bore_face_with_pore_water(const fdm_config::UnitCellScene& scene, ClayUnitCell& cell) {
+  const auto& clay = scene.clay;
+  const double unit_weight = clay.water_density * clay.gravity;
+  if (!scene.cell.has_column() || !(unit_weight > 0.0)) return;
+  const fdm::Grid& grid = cell.mesh.grid;
+  const double b = scene.grid.column_half_width, H = scene.cell.height, tip = H - scene.cell.column_length;
+  const double tol = 1e-9 * H;
+  auto face = fdm::boundary_edges_where(
+      grid,
+      [&](double x, double y) {
+        return (std::abs(x - b) <= tol && y >= tip - tol) || (std::abs(y - tip) <= tol && x <= b + tol && tip > tol);
+      },
+      0.0);
+  for (auto& e : face) {
+    const double y_mid = 0.5 * (grid.y[static_cast<std::size_t>(e.node_a)] + grid.y[static_cast<std::size_t>(e.node_b)]);
+    e.pressure = unit_weight * (H - y_mid);
+  }
+  fdm::add_pressure(cell.model, face);
+}
+
 }  // namespace
 
 fdm::UnitCellMesh clay_unit_cell_mesh(const fdm_config::UnitCellScene& scene) {
@@ -77,6 +102,7 @@ ClayUnitCell build_clay_unit_cell(const fdm_config::UnitCellScene& scene) {
   }
   fdm::apply_unit_cell_boundaries(m, cell.mesh, 0.0);
   place_footing(scene, cell);
+  load_bore_face_with_pore_water(scene, cell);
   // The consolidation stress acts on the clay's top through the footing at rest: the footing carries it from
   // the first cycle, so no pressure edge is needed (the top nodes are held in y).
   return cell;

@@ -19,7 +19,7 @@
 namespace demfdm::fdm_coupled {
 namespace {
 
-constexpr char kStateMagic[16] = {'D', 'E', 'M', 'F', 'D', 'M', '-', 'F', 'D', 'M', 'S', 'I', 'D', 'E', '-', '1'};
+constexpr char kStateMagic[16] = {'D', 'E', 'M', 'F', 'D', 'M', '-', 'F', 'D', 'M', 'S', 'I', 'D', 'E', '-', '2'};
 
 // Keeps the interrupted run's files: their history up to the checkpoint is copied into the new ones.
 void set_aside_files_of_the_interrupted_run(const std::string& out_dir) {
@@ -68,7 +68,12 @@ void CoupledFdmSide::set_up() {
   // excess pore pressure from its hydrostatic state and initial zone areas.
   cell_ = build_clay_unit_cell(scene_);
   recorder_ = std::make_unique<UnitCellRecorder>(scene_, cell_);
-  if (scene_.cell.has_column()) interface_ = InterfaceMap(cell_.mesh, scene_.cell);
+  if (scene_.cell.has_column()) {
+    interface_ = InterfaceMap(cell_.mesh, scene_.cell);
+    bore_ = BoreSupport(interface_.load_nodes(), scene_.loading.release_cycles);
+    seating_ = SeatingPlate(scene_.loading.seating_stress, scene_.grid.column_half_width * scene_.cell.thickness,
+                            scene_.clay.local_damping);
+  }
   if (resume_point_) resume_from_checkpoint();
   if (!options_.out_dir.empty()) open_output();  // without --out: no files (SPEC.md section 8)
   started_ = std::chrono::steady_clock::now();
@@ -150,6 +155,10 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
   if (!velocity) return false;
   const double v = *velocity;
   if (v != previous_velocity || session_cycle == 1) fdm::set_footing_velocity(m, cell_.footing_nodes, -v);
+  // During the start a column-only plate seeks its seating stress; the settlement counts the test's motion only.
+  const double plate_velocity = !schedule_.loading() && seating_.active()
+                                    ? seating_.step(recorder_->last_row().stress_column, plate_stiffness_, dt_)
+                                    : v;
 
   // Positions at the start of the cycle, sent periodically so the DEM walls cannot drift.
   out.has_positions = !interface_.empty() &&
@@ -157,17 +166,18 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
   if (out.has_positions) interface_.positions(m, out.x, out.y);
 
   // The reply to cycle - 1 (serial) or cycle - 2 (concurrent); none yet in the first cycle(s).
-  if (NodalLoads* loads = exchange_.due(cycle)) {
-    if (exchange_.concurrent()) interface_.split_loads(m, loads->reply, scene_.coupling.stiffness_factor, *loads);
-    fdm::add_interface_forces(m, interface_.load_nodes(), loads->fx, loads->fy);
-    if (!loads->stiffness_nodes.empty()) fdm::set_interface_stiffness(m, loads->stiffness_nodes, loads->stiffness_values);
-  }
+  NodalLoads* loads = exchange_.due(cycle);
+  if (loads && exchange_.concurrent()) interface_.split_loads(m, loads->reply, scene_.coupling.stiffness_factor, *loads);
+  if (schedule_.loading() && !start_.measured) measure_start(loads);
+  if (bore_.holding(cycle)) bore_.hold(m);
+  apply_due_loads(cycle, loads);
   fdm::step_coupled(m, dt_);
+  if (bore_.holding(cycle)) bore_.take_reactions(m);
   ++cycles_;
 
   out.time_step = dt_;
   out.time = time_;
-  interface_.velocities_and_move(m, v, dt_, out.vx, out.vy);
+  interface_.velocities_and_move(m, plate_velocity, dt_, out.vx, out.vy);
   time_ += dt_;
   schedule_.advance(v, dt_);
   recorder_->measure_clay(cycle, m, cell_.footing_nodes, time_, schedule_.settlement(), schedule_.held_to_the_end(),
@@ -176,8 +186,40 @@ bool CoupledFdmSide::prepare_cycle(std::uint64_t session_cycle, protocol::CycleV
   return true;
 }
 
+void CoupledFdmSide::apply_due_loads(std::uint64_t cycle, NodalLoads* loads) {
+  auto& m = cell_.model;
+  if (loads && !loads->stiffness_nodes.empty()) {
+    fdm::set_interface_stiffness(m, loads->stiffness_nodes, loads->stiffness_values);
+  }
+  // Held (cycle 1), the face's fixity carries the clay: the column's loads wait for the release.
+  if (bore_.holding(cycle)) return;
+  if (bore_.releasing(cycle)) {
+    static const std::vector<double> none;
+    bore_.blend(cycle, loads ? loads->fx : none, loads ? loads->fy : none, blended_fx_, blended_fy_);
+    fdm::add_interface_forces(m, interface_.load_nodes(), blended_fx_, blended_fy_);
+    return;
+  }
+  if (loads) fdm::add_interface_forces(m, interface_.load_nodes(), loads->fx, loads->fy);
+}
+
+void CoupledFdmSide::measure_start(const NodalLoads* loads) {
+  start_.measured = true;
+  start_.cycles = schedule_.start_cycles();
+  start_.converged = schedule_.start_converged();
+  const UnitCellHistoryRow& row = recorder_->last_row();
+  start_.fdm_mean_unbalanced_force_ratio = row.mean_unbalanced_force_ratio;
+  start_.fdm_unbalanced_force_ratio = row.unbalanced_force_ratio;
+  start_.dem_unbalanced_force_ratio = row.dem_unbalanced_force_ratio;
+  start_.column_vertical_stress = row.stress_column;
+  start_.seating_stress = seating_.target();
+  if (loads && !interface_.empty()) {
+    measure_column_lateral_stress(cell_.model, interface_.load_nodes(), loads->fx, scene_, start_);
+  }
+}
+
 void CoupledFdmSide::apply_loads(const protocol::CycleForces& f) {
   const std::uint64_t cycle = cycle_offset_ + f.cycle;
+  plate_stiffness_ = interface_.plate_stiffness(f);
   const NodalLoads& loads = store_reply(f, cycle);
   recorder_->take_reply(f, interface_, loads);
   record(cycle);
@@ -197,6 +239,12 @@ NodalLoads& CoupledFdmSide::store_reply(const protocol::CycleForces& f, std::uin
 
 void CoupledFdmSide::record(std::uint64_t cycle) {
   recorder_->record(cycle);
+  if (!schedule_.loading()) {
+    const UnitCellHistoryRow& row = recorder_->last_row();
+    schedule_.note_equilibrium(cycle, row.mean_unbalanced_force_ratio,
+                               interface_.empty() ? row.mean_unbalanced_force_ratio : row.dem_unbalanced_force_ratio,
+                               seating_.seated(row.stress_column));
+  }
   progress_.report(cycle, recorder_->last_row(), schedule_.target(), schedule_.loading(), false);
 }
 
@@ -223,6 +271,7 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
     s.bytes_received_per_cycle = static_cast<double>(cycle_traffic_.bytes_received) / static_cast<double>(cycles_);
   }
   s.receive_wait_time = cycle_traffic_.receive_seconds;
+  s.start = start_;
   return s;
 }
 
@@ -297,6 +346,10 @@ void CoupledFdmSide::save_state(std::ostream& o) const {
   put(o, dt_);
   put(o, time_);
   schedule_.save(o);
+  bore_.save(o);
+  put(o, plate_stiffness_);
+  seating_.save(o);
+  start_.save(o);
   exchange_.save_loads(o, cycle);
   recorder_->save(o);
   interface_.save_positions(o);
@@ -314,6 +367,10 @@ void CoupledFdmSide::load_state(std::istream& i) {
   dt_ = get<double>(i);
   time_ = get<double>(i);
   schedule_.load(i);
+  bore_.load(i);
+  plate_stiffness_ = get<double>(i);
+  seating_.load(i);
+  start_.load(i, static_cast<std::uint64_t>(cell_.model.grid.node_count()));
   exchange_.load_loads(i, cycle_offset_, interface_.load_nodes().size(),
                        static_cast<std::uint64_t>(cell_.model.grid.node_count()) + 16);
   recorder_->load(i);

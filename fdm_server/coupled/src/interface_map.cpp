@@ -87,6 +87,15 @@ void InterfaceMap::velocities_and_move(const fdm::FdmModel& m, double plate_velo
   }
 }
 
+double InterfaceMap::plate_stiffness(const protocol::CycleForces& f) const {
+  if (!f.has_stiffness || f.node_stiffness.size() != nodes_.size()) return 0.0;
+  double k = 0.0;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].on_plate) k += f.node_stiffness[i];
+  }
+  return k;
+}
+
 void InterfaceMap::split_loads(const fdm::FdmModel& m, const protocol::CycleForces& f, double stiffness_factor,
                                NodalLoads& loads) const {
   auto& fx = loads.fx;

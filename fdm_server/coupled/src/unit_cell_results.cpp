@@ -22,6 +22,28 @@ const std::vector<std::string> kColumns = {
 
 std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
 
+// summary.json's "start" object (start_state.hpp); null for a run that never began loading.
+std::string start_json(const StartState& s) {
+  if (!s.measured) return "null";
+  return fmt::format(
+      "{{\n"
+      "    \"cycles\": {},\n"
+      "    \"converged\": {},\n"
+      "    \"fdm_mean_unbalanced_force_ratio\": {},\n"
+      "    \"fdm_max_unbalanced_force_ratio\": {},\n"
+      "    \"dem_unbalanced_force_ratio\": {},\n"
+      "    \"column_vertical_stress_Pa\": {},\n"
+      "    \"seating_stress_Pa\": {},\n"
+      "    \"column_lateral_over_k0_stress\": {},\n"
+      "    \"column_lateral_over_k0_stress_min\": {},\n"
+      "    \"column_lateral_over_k0_stress_max\": {}\n"
+      "  }}",
+      s.cycles, s.converged ? "true" : "false", json_number(s.fdm_mean_unbalanced_force_ratio),
+      json_number(s.fdm_unbalanced_force_ratio), json_number(s.dem_unbalanced_force_ratio),
+      json_number(s.column_vertical_stress), json_number(s.seating_stress), json_number(s.lateral_over_k0),
+      json_number(s.lateral_over_k0_min), json_number(s.lateral_over_k0_max));
+}
+
 }  // namespace
 
 UnitCellResults::UnitCellResults(const std::string& out_dir, const fdm_config::UnitCellScene& scene, const ScenarioTable* scenario)
@@ -120,6 +142,7 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       "  \"bytes_sent_per_cycle\": {},\n"
       "  \"bytes_received_per_cycle\": {},\n"
       "  \"receive_wait_time_s\": {},\n"
+      "  \"start\": {},\n"
       "  \"code_version\": \"{}\"\n"
       "}}\n",
       json_number(s.final_settlement), json_number(s.stress_total), json_number(s.stress_column),
@@ -129,7 +152,7 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       json_number(s.excess_pore_pressure_mean), json_number(s.excess_pore_pressure_under_plate),
       s.completion, s.coupling_mode, s.bytes_sent, s.bytes_received,
       json_number(s.bytes_sent_per_cycle), json_number(s.bytes_received_per_cycle), json_number(s.receive_wait_time),
-      code_version());
+      start_json(s.start), code_version());
   const auto path = std::filesystem::path(out_dir_) / "summary.json";
   const auto tmp = std::filesystem::path(out_dir_) / "summary.json.tmp";
   {
@@ -137,6 +160,13 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
     f << json;
   }
   std::filesystem::rename(tmp, path);
+  if (s.start.measured && !s.start.depth.empty()) {
+    // The column's lateral stress against the clay's K0 stress at the end of the start, top to bottom.
+    file_.write_dataset("/start/depth", std::span<const double>(s.start.depth));
+    file_.write_dataset("/start/column_lateral_stress", std::span<const double>(s.start.column_lateral_stress));
+    file_.write_dataset("/start/clay_k0_stress", std::span<const double>(s.start.clay_k0_stress));
+    file_.set_integer_attribute("/start", "cycles", s.start.cycles);
+  }
   file_.set_string_attribute("/", "summary", json);
   file_.flush();
 }

@@ -64,6 +64,7 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   std::vector<std::uint32_t> plate_nodes_;
   double plate_width_ = 0.0, mean_diameter_ = 0.0;
   double inertial_number_ = 0.0, max_inertial_number_ = 0.0;
+  double unbalanced_force_ratio_ = 0.0;  // as last measured (on history cycles: it costs a force pass)
   std::uint64_t max_inertial_number_cycle_ = 0;
   bool warned_rate_ = false;
   std::optional<protocol::ChannelTraffic> traffic_;

@@ -27,7 +27,16 @@ struct LoadingSettings {
   double target_settlement = 0.03;  // m
   double footing_velocity = 0.01;   // m/s (simulated time), downward
   double ramp_settlement = 0.0;     // m: the speed rises linearly from 0 over this much settlement (0: none)
-  std::int64_t settle_cycles = 2000;  // coupled cycles with the footing at rest before loading
+  // The start (issue 11 item 4), the footing at rest: the bore's face held in cycle 1 and released onto the
+  // column over release_cycles (bore_support.hpp; 0: no support, the column meets the clay's stress at once);
+  // then, with start_ratio_limit > 0, loading begins once both sides' mean unbalanced force ratios are below it
+  // (or at settle_cycles, the start's longest, without equilibrium: the summary says so); with 0 the start
+  // lasts settle_cycles.
+  std::int64_t settle_cycles = 2000;
+  std::int64_t release_cycles = 0;
+  double seating_stress = 0.0;        // Pa: the column-only plate's stress on the column during the start (0: at
+                                      // rest; seating_plate.hpp)
+  double start_ratio_limit = 0.0;
   std::int64_t hold_cycles = 0;       // cycles with the footing at rest after the target is reached
 };
 

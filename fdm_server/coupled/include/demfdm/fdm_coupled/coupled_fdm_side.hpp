@@ -8,12 +8,15 @@
 #include <string>
 
 #include "demfdm/fdm_config/unit_cell_scene.hpp"
+#include "demfdm/fdm_coupled/bore_support.hpp"
 #include "demfdm/fdm_coupled/checkpoint_pairs.hpp"
 #include "demfdm/fdm_coupled/clay_unit_cell.hpp"
 #include "demfdm/fdm_coupled/exchange_buffer.hpp"
 #include "demfdm/fdm_coupled/interface_map.hpp"
 #include "demfdm/fdm_coupled/loading_schedule.hpp"
 #include "demfdm/fdm_coupled/progress_lines.hpp"
+#include "demfdm/fdm_coupled/seating_plate.hpp"
+#include "demfdm/fdm_coupled/start_state.hpp"
 #include "demfdm/fdm_coupled/unit_cell_recorder.hpp"
 #include "demfdm/protocol/fdm_session.hpp"
 
@@ -97,6 +100,10 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   // A reply (or INTERFACE_ACK's initial loads, cycle 0) split onto the nodes and kept for the cycle it acts in.
   NodalLoads& store_reply(const protocol::CycleForces& reply, std::uint64_t cycle);
   UnitCellSummary summarize(const std::string& completion) const;
+  // The reply's loads (or the bore support's blend with them during the release) on the clay for `cycle`.
+  void apply_due_loads(std::uint64_t cycle, NodalLoads* loads);
+  // The start's end state, taken in the first loading cycle from the loads that act in it.
+  void measure_start(const NodalLoads* loads);
 
   fdm_config::UnitCellScene scene_;
   const ScenarioTable* scenario_;
@@ -107,6 +114,11 @@ class CoupledFdmSide final : public protocol::FdmSessionHandler {
   InterfaceMap interface_;
   ExchangeBuffer exchange_;
   LoadingSchedule schedule_;
+  BoreSupport bore_;
+  SeatingPlate seating_;
+  double plate_stiffness_ = 0.0;  // the last reply's (seating_plate.hpp)
+  StartState start_;
+  std::vector<double> blended_fx_, blended_fy_;
   std::unique_ptr<UnitCellRecorder> recorder_;
   ProgressLines progress_;
   CheckpointPairs checkpoints_;

@@ -42,6 +42,9 @@ class InterfaceMap {
   // segment_load.hpp), per metre out of plane, and with the reply's node stiffness times stiffness_factor.
   void split_loads(const fdm::FdmModel& model, const protocol::CycleForces& reply, double stiffness_factor,
                    NodalLoads& loads) const;
+  // The DEM's contact stiffness on the loading plate (N/m over the interface's thickness): the sum of the
+  // reply's node stiffness over the plate's nodes; 0 when the reply carries none.
+  double plate_stiffness(const protocol::CycleForces& reply) const;
   // Column-side grid node positions, bottom to top.
   std::vector<double> side_x(const fdm::FdmModel& model) const;
   std::vector<double> side_y(const fdm::FdmModel& model) const;

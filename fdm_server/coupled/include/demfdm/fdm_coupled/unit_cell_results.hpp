@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "demfdm/fdm_coupled/start_state.hpp"
 #include "demfdm/common/h5_file.hpp"
 #include "demfdm/common/history_writer.hpp"
 #include "demfdm/common/scenario_table.hpp"
@@ -43,6 +44,7 @@ struct UnitCellSummary {
   std::uint64_t bytes_sent = 0, bytes_received = 0;
   double bytes_sent_per_cycle = 0, bytes_received_per_cycle = 0;
   double receive_wait_time = 0;  // s waiting for (and reading) the DEM side's frames during the cycles
+  StartState start;              // the pair at the end of the start (start_state.hpp)
 };
 
 // DIR/results.h5 (history flushed as the run goes, interface profiles at the snapshot settlements, scene
