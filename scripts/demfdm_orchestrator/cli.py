@@ -6,24 +6,23 @@ import math
 import os
 import shlex
 import shutil
-import subprocess
 import sys
 import tempfile
 
-from . import coupled_run, resume_check, scenario_file, server_validation, sweep
+from . import (coupled_run, ensemble, plot_step, resume_check, scenario_file, server_validation, sweep,
+               untreated_reference)
 from .console import Console
 from .errors import EXIT_MEANINGS, EXIT_OK, EXIT_RUNTIME_FAILURE, EXIT_USAGE_ERROR, OrchestratorError
 from .output_lock import OutputLock
 from .progress_display import ProgressDisplay
 from .supervisor import describe_exit
+from .untreated_reference import UNTREATED_DIR
 
 DEFAULT_SCENARIO = os.path.join("scenarios", "stone_column_unit_cell.toml")
 DEFAULT_IO_TIMEOUT_S = 30.0
 RUN_RECORD = "run.json"
 # A directory that cannot be written at all is a usage error (exit 2); running out of space is exit 1.
 UNWRITABLE_ERRNOS = (errno.EROFS, errno.EACCES, errno.EPERM)
-UNTREATED_DIR = "untreated"
-UNTREATED_OUTPUTS = ("results.h5", "summary.json", "fdm.h5", "fdm.xdmf")
 
 DESCRIPTION = """\
 demfdm: runs a coupled DEM-FDM analysis of a stone column in soft clay. The DEM side (dem_server: the
@@ -39,6 +38,10 @@ subcommands:
   validate SCENARIO.toml          only check the scenario (TOML syntax, [quick] keys, each server's checks)
   sweep SWEEP.toml --out DIR      variants of a scenario, several coupled runs at once over Open MPI
                                   (--np N here, or mpirun -np N scripts/demfdm sweep ...): DIR/sweep.csv
+  ensemble [SCENARIO.toml] --out DIR
+                                  the scenario over K packings (dem.seed, seed + 1, ...) run as sweep
+                                  variants, K by a stopping rule ([ensemble] keys): mean and 95 % band of
+                                  the curves, n and the improvement factor in DIR/summary.json, results.h5
   Each has its own --help.
 
 what lands in DIR:
@@ -115,7 +118,7 @@ def _add_launch_options(p, defaults_from_run=False):
 def build_parser(repo_root):
     parser = argparse.ArgumentParser(prog="demfdm", description=DESCRIPTION, epilog=EPILOG,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = parser.add_subparsers(dest="command", metavar="{run,resume,validate,sweep}")
+    sub = parser.add_subparsers(dest="command", metavar="{run,resume,validate,sweep,ensemble}")
 
     run = sub.add_parser("run", help="validate a scenario and run both sides",
                          formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -162,7 +165,33 @@ def build_parser(repo_root):
                                "repository)")
     sweeping.add_argument("--no-plots", action="store_true",
                           help="do not draw DIR/sweep_load_settlement.png (scripts/plot_sweep DIR)")
+    _add_ensemble_parser(sub)
     return parser
+
+
+def _add_ensemble_parser(sub):
+    p = sub.add_parser("ensemble", help="the scenario over K packings: mean and 95 %% band, K by a stopping rule",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       description=ensemble.__doc__.partition("\n\n")[2])
+    p.add_argument("scenario", nargs="?", metavar="SCENARIO.toml",
+                   help=f"scenario file (default: {DEFAULT_SCENARIO} of this repository)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if needed)")
+    p.add_argument("--quick", action="store_true", help="apply the scenario's [quick] table first")
+    p.add_argument("--np", type=int, default=None, metavar="N",
+                   help="MPI ranks (even; N/2 packings at a time; default: two per core of this machine)")
+    p.add_argument("--min-packings", type=int, default=None, metavar="K",
+                   help="ensemble.min_packings (default: the scenario's, else 3)")
+    p.add_argument("--max-packings", type=int, default=None, metavar="K",
+                   help="ensemble.max_packings (default: the scenario's, else 32)")
+    p.add_argument("--target-half-width", type=float, default=None, metavar="X",
+                   help="ensemble.target_half_width (default: the scenario's, else 0.1)")
+    p.add_argument("--io-timeout", type=_io_timeout, default=None, metavar="S",
+                   help=f"seconds a silent peer is tolerated by each side (default {DEFAULT_IO_TIMEOUT_S:g})")
+    p.add_argument("--bin-dir", metavar="DIR",
+                   help="where dem_server, fdm_server and demfdm_sweep are (default: build/bin of this repository)")
+    p.add_argument("--no-plots", action="store_true", help="do not draw DIR/plots (scripts/plot_ensemble DIR)")
+    p.add_argument("--no-untreated", action="store_true",
+                   help="do not run the untreated reference (no improvement factor)")
 
 
 def side_command(label, override, bin_dir):
@@ -215,40 +244,7 @@ def _summary(run, code):
 
 
 def _plot(repo_root, out_dir, console):
-    script = os.path.join(repo_root, "scripts", "plot_results")
-    if not os.path.isfile(script):
-        return
-    python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-    command = [script, out_dir] if os.access(script, os.X_OK) else [python, script, out_dir]
-    console.note(f"plotting: {' '.join(shlex.quote(c) for c in command)}")
-    try:
-        done = subprocess.run(command, stdin=subprocess.DEVNULL)
-    except OSError as e:
-        console.note(f"plotting failed: cannot run {script}: {e.strerror} (the run's results are unaffected)")
-        return
-    if done.returncode != 0:
-        console.note(f"plotting failed with exit code {done.returncode} (the run's results are unaffected)")
-
-
-def _coupled_time_step(out_dir):
-    """(s per cycle of the coupled run, None) from results.h5: /history/time[-1] / /history/cycle[-1]; or
-    (None, why not)."""
-    path = os.path.join(out_dir, "results.h5")
-    if not os.path.isfile(path):
-        return None, f"{path} is missing"
-    try:
-        import h5py
-    except ImportError:
-        return None, f"h5py is not available to {sys.executable} to read {path}"
-    try:
-        with h5py.File(path, "r") as f:
-            time, cycle = float(f["history/time"][-1]), float(f["history/cycle"][-1])
-    except (OSError, KeyError, IndexError, TypeError, ValueError) as e:
-        return None, f"cannot read /history/time and /history/cycle of {path}: {e}"
-    step = time / cycle if cycle > 0 else math.nan
-    if not (math.isfinite(step) and step > 0.0):
-        return None, f"{path}: no time step from time {time:g} s at cycle {cycle:g}"
-    return step, None
+    plot_step.run_plot_script(repo_root, "plot_results", out_dir, console)
 
 
 def _read_summary(path):
@@ -301,37 +297,13 @@ def _loading_rate_line(out_dir):
 
 
 def _run_untreated(fdm_server, out_dir, console):
-    """The untreated reference of a finished coupled run: `fdm_server run DIR/scenario.toml --out DIR/untreated
-    --quiet --time-step DT`, DT the coupled run's time step, so that both cells are loaded at the same rate per
-    cycle. Its failure is reported and changes nothing else. Returns False when the user interrupted it."""
-    step, why_not = _coupled_time_step(out_dir)
-    if step is None:
-        console.note(f"untreated reference skipped: {why_not}")
-        return True
-    target = os.path.join(out_dir, UNTREATED_DIR)
-    log_path = os.path.join(target, "fdm.log")
-    command = [fdm_server, "run", os.path.join(out_dir, "scenario.toml"), "--out", target, "--quiet",
-               "--time-step", repr(step)]
-    console.note(f"untreated reference: {' '.join(shlex.quote(c) for c in command)}")
-    try:
-        os.makedirs(target, exist_ok=True)
-        for name in UNTREATED_OUTPUTS:  # an earlier reference must not pass for this run's if this one fails
-            if os.path.exists(os.path.join(target, name)):
-                os.unlink(os.path.join(target, name))
-        with open(log_path, "w", encoding="utf-8") as log:
-            done = subprocess.run(command, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
-    except OSError as e:
-        console.note(f"untreated reference failed: {e.strerror} (the run's results are unaffected)")
-        return True
-    except KeyboardInterrupt:
-        console.note("untreated reference interrupted (the run's results are unaffected)")
-        return False
-    if done.returncode != 0:
-        console.note(f"untreated reference failed with exit code {done.returncode}, see {log_path} "
-                     "(the run's results are unaffected)")
-        return True
-    console.note(_untreated_summary_line(out_dir))
-    return True
+    """The untreated reference of the finished coupled run in DIR (DIR/untreated), then the line comparing it
+    with the run. Returns False when the user interrupted it."""
+    outcome = untreated_reference.run_untreated(fdm_server, os.path.join(out_dir, "scenario.toml"), out_dir,
+                                                os.path.join(out_dir, UNTREATED_DIR), console)
+    if outcome is untreated_reference.Outcome.DONE:
+        console.note(_untreated_summary_line(out_dir))
+    return outcome is not untreated_reference.Outcome.INTERRUPTED
 
 
 def _launch(repo_root, plan, no_plots, console, untreated_fdm=None):
@@ -507,7 +479,7 @@ def main(argv, repo_root):
         return EXIT_USAGE_ERROR
     console = Console()
     handlers = {"run": command_run, "resume": command_resume, "validate": command_validate,
-                "sweep": sweep.command_sweep}
+                "sweep": sweep.command_sweep, "ensemble": ensemble.command_ensemble}
     try:
         return handlers[args.command](args, repo_root, console)
     except OrchestratorError as e:

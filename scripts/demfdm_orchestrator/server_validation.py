@@ -24,8 +24,8 @@ from .errors import EXIT_RUNTIME_FAILURE, EXIT_USAGE_ERROR, OrchestratorError
 VALIDATE_TIMEOUT_S = 120.0
 SCENARIO_ERROR_PREFIX = "scenario error:"
 PRINT_OWNED_TABLES = "--print-owned-tables"
-# Read by the orchestrator itself (scenario_file.py, sweep.py) or documentation only.
-ORCHESTRATOR_TABLES = ("title", "description", "quick", "sweep")
+# Read by the orchestrator itself (scenario_file.py, sweep.py, ensemble.py) or documentation only.
+ORCHESTRATOR_TABLES = ("title", "description", "quick", "sweep", "ensemble")
 # Read by both sides, each checking only the keys it reads there: owned by this list. None today (module doc).
 SHARED_TABLES = ()
 _DOTTED_NAME = re.compile(r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*")

@@ -25,13 +25,12 @@ import os
 import re
 import signal
 import subprocess
-import sys
 import tempfile
 import tomllib
 
 import tomli_w
 
-from . import coupled_run, scenario_file, server_validation
+from . import coupled_run, plot_step, scenario_file, server_validation
 from .toml_inline import inline_value
 from .errors import EXIT_OK, EXIT_PEER_ERROR, EXIT_RUNTIME_FAILURE, EXIT_USAGE_ERROR, OrchestratorError
 from .output_lock import OutputLock
@@ -224,17 +223,33 @@ def _wait_passing_signals(child):
             signal.signal(s, handler)
 
 
+def sweep_programs(bin_dir):
+    """({"dem": [dem_server], "fdm": [fdm_server]}, demfdm_sweep) of our own build in `bin_dir`;
+    OrchestratorError when one is not built."""
+    commands = {label: [os.path.join(bin_dir, f"{label}_server")] for label in ("dem", "fdm")}
+    program = os.path.join(bin_dir, "demfdm_sweep")
+    for path in [c[0] for c in commands.values()] + [program]:
+        if not (os.path.isfile(path) and os.access(path, os.X_OK)):
+            raise OrchestratorError(f"{path}: not built (cmake --build build --target dem_server fdm_server "
+                                    "demfdm_sweep)")
+    return commands, program
+
+
+def run_plan(mpirun, ranks, program, plan):
+    """`mpirun -np RANKS demfdm_sweep PLAN`, started here; its raw exit status. Every rank exits with the
+    sweep's code (the worst variant's), which mpirun passes on."""
+    env = dict(os.environ)
+    for k, v in coupled_run.MPI_ENVIRONMENT.items():
+        env.setdefault(k, v)
+    if os.geteuid() == 0:
+        for k, v in coupled_run.MPI_ROOT_ENVIRONMENT.items():
+            env.setdefault(k, v)
+    child = subprocess.Popen([mpirun, "-np", str(ranks), program, plan], stdin=subprocess.DEVNULL, env=env)
+    return _wait_passing_signals(child)
+
+
 def _plot(repo_root, out_dir, console):
-    script = os.path.join(repo_root, "scripts", "plot_sweep")
-    python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-    console.note(f"plotting: {script} {out_dir}")
-    try:
-        done = subprocess.run([python, script, out_dir], stdin=subprocess.DEVNULL)
-    except OSError as e:
-        console.note(f"plotting failed: {e.strerror} (the sweep's results are unaffected)")
-        return
-    if done.returncode != 0:
-        console.note(f"plotting failed with exit code {done.returncode} (the sweep's results are unaffected)")
+    plot_step.run_plot_script(repo_root, "plot_sweep", out_dir, console, "the sweep's")
 
 
 def _exit_code(code):
@@ -269,15 +284,7 @@ def _sweep(args, repo_root, console, world):
         io_timeout = args.io_timeout
     if io_timeout is None:
         io_timeout = 30.0
-    bin_dir = args.bin_dir or os.path.join(repo_root, "build", "bin")
-    commands = {}
-    for label in ("dem", "fdm"):
-        commands[label] = [os.path.join(bin_dir, f"{label}_server")]
-    program = os.path.join(bin_dir, "demfdm_sweep")
-    for path in [c[0] for c in commands.values()] + [program]:
-        if not (os.path.isfile(path) and os.access(path, os.X_OK)):
-            raise OrchestratorError(f"{path}: not built (cmake --build build --target dem_server fdm_server "
-                                    "demfdm_sweep)")
+    commands, program = sweep_programs(args.bin_dir or os.path.join(repo_root, "build", "bin"))
     if world is None:
         mpirun = coupled_run.find_mpirun()
         if args.np < 2 or args.np % 2:
@@ -304,16 +311,9 @@ def _sweep(args, repo_root, console, world):
         # One rank of the user's mpirun job: demfdm_sweep, our child, is the MPI process of this rank (it waits
         # for rank 0, which starts it only after writing the plan, before reading anything).
         child = subprocess.Popen([program, plan], stdin=subprocess.DEVNULL)
+        raw = _wait_passing_signals(child)
     else:
-        env = dict(os.environ)
-        for k, v in coupled_run.MPI_ENVIRONMENT.items():
-            env.setdefault(k, v)
-        if os.geteuid() == 0:
-            for k, v in coupled_run.MPI_ROOT_ENVIRONMENT.items():
-                env.setdefault(k, v)
-        # Every rank exits with the sweep's code (the worst variant's), which mpirun passes on.
-        child = subprocess.Popen([mpirun, "-np", str(args.np), program, plan], stdin=subprocess.DEVNULL, env=env)
-    raw = _wait_passing_signals(child)
+        raw = run_plan(mpirun, args.np, program, plan)
     code = _exit_code(raw)
     if rank != 0:
         return code if raw >= 0 else 128 - raw  # a child ended by a signal: not the sweep's verdict

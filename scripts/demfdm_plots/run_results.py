@@ -9,6 +9,8 @@ import h5py
 import numpy as np
 
 from .errors import BadInput
+from .loading_branch import values_at_settlements
+from .output_files import open_hdf5
 
 HISTORY_COLUMNS = ("cycle", "time", "settlement", "stress_total", "stress_column", "stress_clay")
 
@@ -66,13 +68,7 @@ def wrapped_title(title, width):
 
 def read_run_results(path, need_history_columns=HISTORY_COLUMNS):
     """Reads results.h5. Raises BadInput when the file is missing, not HDF5 or lacks the history."""
-    if not os.path.isfile(path):
-        raise BadInput(f"{path}: no such file (not the output directory of a coupled run?)")
-    try:
-        f = h5py.File(path, "r")
-    except OSError as e:
-        raise BadInput(f"{path}: not a readable HDF5 file: {e}") from None
-    with f:
+    with open_hdf5(path, "a coupled run") as f:
         if "history" not in f:
             raise BadInput(f"{path}: no /history group")
         missing = [c for c in need_history_columns if c not in f["history"]]
@@ -108,16 +104,7 @@ def _optional_array(group, name):
 
 
 def value_at_settlement(results, column, settlement):
-    """`column` of the history interpolated at `settlement` (m) on the loading branch (the last pass of the
+    """`column` of the history interpolated at `settlement` (m) on the loading branch (the first pass of the
     settlement through that value); NaN when the run never got there."""
-    s = results.history["settlement"]
-    v = results.history[column]
-    if len(s) == 0 or settlement > np.nanmax(s) + 1e-12:
-        return float("nan")
-    # The settlement rises monotonically while loading; the seating part (settlement ~ 0) comes first.
-    above = np.nonzero(s >= settlement)[0]
-    i = int(above[0])
-    if i == 0 or s[i] == s[i - 1]:
-        return float(v[i])
-    w = (settlement - s[i - 1]) / (s[i] - s[i - 1])
-    return float(v[i - 1] + w * (v[i] - v[i - 1]))
+    h = results.history
+    return float(values_at_settlements(h["settlement"], h[column], settlement)[0])

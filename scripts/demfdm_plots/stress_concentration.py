@@ -5,20 +5,9 @@ import numpy as np
 
 from .errors import SkippedPlot
 from .figure_style import save, set_title
+from .loading_branch import loaded_part
 
 WIDTH, HEIGHT = 5.0, 3.4
-# The clay stress counts as "carrying load" above this share of its largest value in the run.
-SEATING_SHARE = 0.05
-
-
-def loaded_part(history):
-    """Mask of the history rows past the seating part: settlement > 0 and clay stress above SEATING_SHARE of
-    its peak."""
-    clay = history["stress_clay"]
-    peak = np.nanmax(np.abs(clay)) if len(clay) else 0.0
-    if not peak > 0.0:
-        return np.zeros(len(clay), dtype=bool)
-    return (history["settlement"] > 0.0) & (clay > SEATING_SHARE * peak)
 
 
 def stress_concentration(history):

@@ -1,13 +1,13 @@
 """sweep_load_settlement.png: the load-settlement curves (mean vertical stress under the footing against
 settlement) of every variant of a sweep overlaid, from DIR/<variant>/results.h5; a variant that did not end
 with exit code 0 is drawn dashed with its code in the legend, one without results is listed as missing."""
-import csv
 import os
 
 import matplotlib.pyplot as plt
 
 from .errors import BadInput
 from .figure_style import save, set_title
+from .output_files import read_csv_rows
 from .run_results import read_run_results
 
 WIDTH, HEIGHT = 5.5, 4.0
@@ -18,12 +18,8 @@ FIGURE = "sweep_load_settlement.png"
 def read_sweep_table(out_dir):
     """The rows of DIR/sweep.csv as dicts (column name -> text)."""
     path = os.path.join(out_dir, TABLE)
-    try:
-        with open(path, newline="", encoding="utf-8") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        raise BadInput(f"{path}: cannot read: {e.strerror} (not the output directory of a sweep?)") from None
-    if not rows or "variant" not in rows[0]:
+    rows = read_csv_rows(path, "a sweep", "variant")
+    if not rows:
         raise BadInput(f"{path}: no variant rows")
     return rows
 
