@@ -81,18 +81,18 @@ def batch_size(done, settings, pairs):
 
 
 def append_batch_rows(packings_dir, table_path):
-    """Adds the rows of the batch's sweep.csv to DIR/packings.csv (the header once); the number of rows."""
+    """Adds the rows of the batch's sweep.csv to DIR/packings.csv (the header once); the rows as dicts."""
     with open(os.path.join(packings_dir, sweep.TABLE_FILE), newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
     if not rows:
-        return 0
+        return []
     new = not os.path.exists(table_path)
     with open(table_path, "a", newline="", encoding="utf-8") as f:
         writer = csv.writer(f)
         if new:
             writer.writerow(rows[0])
         writer.writerows(rows[1:])
-    return len(rows) - 1
+    return [dict(zip(rows[0], r)) for r in rows[1:]]
 
 
 def first_complete_packing(packings_dir):
@@ -192,12 +192,21 @@ def _run_locked(args, repo_root, console, source, text, note, settings, variants
         batch = variants[done:done + size]
         plan = sweep.write_sweep_files(packings_dir, batch, io_timeout, source)
         console.note(f"packings {batch[0].name} to {batch[-1].name} on {min(pairs, size)} pair(s)")
-        raw = sweep.run_plan(mpirun, 2 * min(pairs, size), program, plan)
+        interrupts = []
+        raw = sweep.run_plan(mpirun, 2 * min(pairs, size), program, plan, on_interrupt=lambda: interrupts.append(1))
         worst = max(worst, raw if raw >= 0 else EXIT_RUNTIME_FAILURE)
+        if interrupts and not os.path.exists(os.path.join(packings_dir, sweep.TABLE_FILE)):
+            console.note(f"ensemble interrupted by the user during packings {batch[0].name} to {batch[-1].name}: "
+                         f"{os.path.join(out_dir, 'summary.json')} holds the {done} packing(s) before them"
+                         if done else "ensemble interrupted by the user during its first packings: no results")
+            return max(worst, EXIT_RUNTIME_FAILURE)
         if not os.path.exists(os.path.join(packings_dir, sweep.TABLE_FILE)):
             raise OrchestratorError(f"demfdm_sweep wrote no {sweep.TABLE_FILE} (exit status {raw})",
                                     EXIT_RUNTIME_FAILURE)
-        done += append_batch_rows(packings_dir, table)
+        batch_rows = append_batch_rows(packings_dir, table)
+        done += len(batch_rows)
+        # Ctrl-C reaches every server of the batch: each ends its session as interrupted, and so does the ensemble.
+        interrupted = bool(interrupts) or any(r.get("completion") == "interrupted" for r in batch_rows)
         if not untreated_done:
             first = first_complete_packing(packings_dir)
             if first is not None:
@@ -207,6 +216,10 @@ def _run_locked(args, repo_root, console, source, text, note, settings, variants
                 if outcome is untreated_reference.Outcome.INTERRUPTED:
                     return EXIT_RUNTIME_FAILURE
         rule = _aggregate(repo_root, out_dir, settings, started, console)
+        if interrupted:
+            console.note("ensemble interrupted by the user: the results of the packings so far are in "
+                         f"{os.path.join(out_dir, 'summary.json')}")
+            return worst   # as `run`: 0 when every side ended its interrupted session cleanly
         if rule is None or rule.get("stop"):
             break
     if rule is None:

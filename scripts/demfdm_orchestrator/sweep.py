@@ -203,9 +203,9 @@ def mpi_world():
         return None
 
 
-def _wait_passing_signals(child):
+def _wait_passing_signals(child, on_interrupt=None):
     """Waits for `child`, passing SIGTERM and SIGHUP on (mpirun ends a job with SIGTERM); Ctrl-C reaches the
-    child from the terminal itself, so here it only means waiting on."""
+    child from the terminal itself, so here it only means waiting on (after calling `on_interrupt`)."""
     def pass_on(signum, _frame):
         try:
             child.send_signal(signum)
@@ -217,6 +217,8 @@ def _wait_passing_signals(child):
             try:
                 return child.wait()
             except KeyboardInterrupt:
+                if on_interrupt is not None:
+                    on_interrupt()
                 continue
     finally:
         for s, handler in previous.items():
@@ -235,9 +237,9 @@ def sweep_programs(bin_dir):
     return commands, program
 
 
-def run_plan(mpirun, ranks, program, plan):
+def run_plan(mpirun, ranks, program, plan, on_interrupt=None):
     """`mpirun -np RANKS demfdm_sweep PLAN`, started here; its raw exit status. Every rank exits with the
-    sweep's code (the worst variant's), which mpirun passes on."""
+    sweep's code (the worst variant's), which mpirun passes on. `on_interrupt` is called on Ctrl-C."""
     env = dict(os.environ)
     for k, v in coupled_run.MPI_ENVIRONMENT.items():
         env.setdefault(k, v)
@@ -245,7 +247,7 @@ def run_plan(mpirun, ranks, program, plan):
         for k, v in coupled_run.MPI_ROOT_ENVIRONMENT.items():
             env.setdefault(k, v)
     child = subprocess.Popen([mpirun, "-np", str(ranks), program, plan], stdin=subprocess.DEVNULL, env=env)
-    return _wait_passing_signals(child)
+    return _wait_passing_signals(child, on_interrupt)
 
 
 def _plot(repo_root, out_dir, console):
