@@ -45,7 +45,7 @@ cycles = 1
 // appended (more tables or keys), `clay_keys` go into [clay].
 std::string unit_cell_scene(const std::string& model, const std::string& parameters, const std::string& extra = "",
                             const std::string& clay_keys = "") {
-  return "[cell]\ncell_radius = 0.15\ncolumn_radius = 0.03\nheight = 0.2\n[clay]\nmodel = \"" + model +
+  return "[cell]\ncell_radius = 0.15\ncolumn_radius = 0.03\nconversion = \"cell_radius\"\nheight = 0.2\n[clay]\nmodel = \"" + model +
          "\"\nconsolidation_stress = 1.0e5\n" + clay_keys + "[clay." + model + "]\n" + parameters +
          "\n[loading]\ntarget_settlement = 0.001\nfooting_velocity = 0.05\n" + extra;
 }

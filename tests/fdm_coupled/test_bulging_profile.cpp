@@ -80,6 +80,22 @@ TEST(BulgingProfile, NoOutwardMovementGivesZeros) {
   EXPECT_EQ(s.bulging_depth, 0.0);
 }
 
+// The roughness measure: a linear profile has no second difference; a smooth Gaussian bulge of width c on n
+// zones has RMS second difference ~ (h / c)^2 of its peak, here well under 0.1 of its mean; a node-by-node
+// zig-zag of amplitude a about a mean m has |second difference| 4 a at every inner node: 4 a / m exactly.
+TEST(BulgingProfile, RoughnessSeparatesASmoothBulgeFromANodeScaleZigZag) {
+  std::vector<double> x, y;
+  make_side(64, 0.4, [](double d) { return 1e-3 + 2e-3 * d; }, x, y);
+  EXPECT_NEAR(bulging_roughness(x, y, kB), 0.0, 1e-9);
+  make_side(64, 0.4, [](double d) { return 1e-3 * std::exp(-std::pow((d - 0.1) / 0.06, 2)); }, x, y);
+  EXPECT_LT(bulging_roughness(x, y, kB), 0.1);
+  int k = 0;
+  make_side(64, 0.4, [&](double) { return 5e-4 + ((k++ % 2) ? 1e-4 : -1e-4); }, x, y);
+  EXPECT_NEAR(bulging_roughness(x, y, kB), 4.0 * 1e-4 / (5e-4 - 1e-4 / 65.0), 1e-9);  // 33 low nodes, 32 high
+  make_side(4, 0.4, [](double) { return -1e-4; }, x, y);
+  EXPECT_TRUE(std::isnan(bulging_roughness(x, y, kB)));  // no outward bulge
+}
+
 TEST(BulgingProfile, RejectsMismatchedInputAndNegativeWindow) {
   EXPECT_THROW(window_averaged_bulging({1.0, 2.0}, {0.0}, kB, 0.01), std::invalid_argument);
   EXPECT_THROW(window_averaged_bulging({1.0}, {0.0}, kB, -1.0), std::invalid_argument);

@@ -17,7 +17,7 @@ namespace demfdm::fdm_coupled {
 namespace {
 
 fdm_config::UnitCellScene scene(double column_length) {
-  const std::string text = "[cell]\ncell_radius = 0.15\ncolumn_radius = 0.03\nheight = 0.2\ncolumn_length = " +
+  const std::string text = "[cell]\ncell_radius = 0.15\ncolumn_radius = 0.03\nconversion = \"cell_radius\"\nheight = 0.2\ncolumn_length = " +
                            std::to_string(column_length) +
                            "\nthickness = 0.05\n[clay]\ngravity = 0.0\n[clay.mohr_coulomb]\nyoung = 3.0e6\n"
                            "poisson = 0.3\ncohesion = 1.0e4\n[clay.grid]\nzones_across = 4\nzones_along_column = 6\n"

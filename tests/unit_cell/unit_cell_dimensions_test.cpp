@@ -27,13 +27,22 @@ std::string error_of(const std::string& cell_keys) {
 // The laboratory cell (R = 150 mm, r_c = 30 mm, a_s = 0.04) through both conversions.
 const std::string kSivakumarCell = "cell_radius = 0.15\ncolumn_radius = 0.03\nheight = 0.4\n";
 
-TEST(UnitCellDimensions, CellRadiusConversionIsTheDefault) {
+// Issue 12 item 1: the column keeps its real width by default.
+TEST(UnitCellDimensions, ColumnWidthConversionIsTheDefault) {
   const UnitCellDimensions d = read(kSivakumarCell);
+  EXPECT_EQ(d.conversion, PlaneStrainConversion::kColumnWidth);
+  EXPECT_NEAR(d.plane_strain.column_half_width, 0.03, 1e-15);
+  EXPECT_NEAR(d.plane_strain.cell_half_width, 0.75, 1e-12);
+}
+
+TEST(UnitCellDimensions, CellRadiusConversionKeepsTheCellsHalfWidth) {
+  const std::string cell_radius = kSivakumarCell + "conversion = \"cell_radius\"\n";
+  const UnitCellDimensions d = read(cell_radius);
   EXPECT_EQ(d.conversion, PlaneStrainConversion::kCellRadius);
   EXPECT_DOUBLE_EQ(d.plane_strain.cell_half_width, 0.15);
   EXPECT_NEAR(d.plane_strain.column_half_width, 0.006, 1e-15);
   EXPECT_NEAR(d.area_ratio, 0.04, 1e-15);
-  EXPECT_EQ(read(kSivakumarCell + "half_width = 0.3\n").plane_strain.cell_half_width, 0.3);
+  EXPECT_EQ(read(cell_radius + "half_width = 0.3\n").plane_strain.cell_half_width, 0.3);
 }
 
 TEST(UnitCellDimensions, ColumnWidthConversionKeepsTheColumnsRealWidth) {

@@ -10,7 +10,7 @@ UnitCellDimensions read_unit_cell_dimensions(const ScenarioTable& cell) {
   d.height = cell.real("height", RealRange::positive());
   d.column_length = cell.real("column_length", d.height, RealRange::closed(0.0, d.height));
   d.thickness = cell.real("thickness", 1.0, RealRange::positive());
-  d.conversion = cell.string("conversion", "cell_radius", {"cell_radius", "column_width"}) == "column_width"
+  d.conversion = cell.string("conversion", "column_width", {"cell_radius", "column_width"}) == "column_width"
                      ? PlaneStrainConversion::kColumnWidth
                      : PlaneStrainConversion::kCellRadius;
   if (d.conversion == PlaneStrainConversion::kColumnWidth) {

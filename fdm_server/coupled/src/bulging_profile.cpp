@@ -1,6 +1,8 @@
 #include "demfdm/fdm_coupled/bulging_profile.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -63,6 +65,24 @@ BulgingSummary summarize_bulging(const BulgingProfile& p) {
     if (p.displacement[i] >= 0.5 * s.max_bulging) s.bulging_depth = std::max(s.bulging_depth, p.depth[i]);
   }
   return s;
+}
+
+double bulging_roughness(const std::vector<double>& x, const std::vector<double>& y, double column_half_width) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (x.size() != y.size() || x.size() < 3) return nan;
+  std::vector<std::size_t> order(x.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return y[a] > y[b]; });
+  double mean = 0.0;
+  for (std::size_t i : order) mean += x[i] - column_half_width;
+  mean /= static_cast<double>(order.size());
+  if (!(mean > 0.0)) return nan;
+  double sum = 0.0;
+  for (std::size_t k = 1; k + 1 < order.size(); ++k) {
+    const double d2 = x[order[k - 1]] - 2.0 * x[order[k]] + x[order[k + 1]];  // b cancels
+    sum += d2 * d2;
+  }
+  return std::sqrt(sum / static_cast<double>(order.size() - 2)) / mean;
 }
 
 }  // namespace demfdm::fdm_coupled

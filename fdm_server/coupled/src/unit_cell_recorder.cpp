@@ -144,6 +144,7 @@ UnitCellSummary UnitCellRecorder::summary(double settlement, const InterfaceMap&
   s.max_bulging = bulge.max_bulging;
   s.depth_of_max_bulging = bulge.depth_of_max_bulging;
   s.bulging_depth = bulge.bulging_depth;
+  s.bulging_roughness = bulging_roughness(map.side_x(model), map.side_y(model), cell_.plane_strain.column_half_width);
   s.max_unbalanced_force_ratio_loading = max_ratio_loading_;
   s.max_mean_unbalanced_force_ratio_loading = max_mean_ratio_loading_;
   s.excess_pore_pressure_mean = last_row_.excess_pore_pressure_mean;

@@ -129,6 +129,7 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       "  \"max_bulging_m\": {},\n"
       "  \"depth_of_max_bulging_m\": {},\n"
       "  \"bulging_depth_m\": {},\n"
+      "  \"bulging_roughness\": {},\n"
       "  \"cycles\": {},\n"
       "  \"wall_time_s\": {},\n"
       "  \"max_unbalanced_force_ratio_loading\": {},\n"
@@ -147,7 +148,7 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       "}}\n",
       json_number(s.final_settlement), json_number(s.stress_total), json_number(s.stress_column),
       json_number(s.stress_clay), json_number(s.stress_concentration_ratio), json_number(s.max_bulging),
-      json_number(s.depth_of_max_bulging), json_number(s.bulging_depth), s.cycles, json_number(s.wall_time),
+      json_number(s.depth_of_max_bulging), json_number(s.bulging_depth), json_number(s.bulging_roughness), s.cycles, json_number(s.wall_time),
       json_number(s.max_unbalanced_force_ratio_loading), json_number(s.max_mean_unbalanced_force_ratio_loading),
       json_number(s.excess_pore_pressure_mean), json_number(s.excess_pore_pressure_under_plate),
       s.completion, s.coupling_mode, s.bytes_sent, s.bytes_received,

@@ -36,4 +36,11 @@ struct BulgingSummary {
 };
 BulgingSummary summarize_bulging(const BulgingProfile& profile);
 
+// How rough the column side is at node scale (issue 11 item 6): the RMS of the second difference of the node
+// values u_i = x_i - b down the side, u_{i-1} - 2 u_i + u_{i+1} (nodes ordered by height), over the side's mean
+// u. A smooth bulge of a few column widths has second differences of order (zone / bulge length)^2 of its size,
+// so well under 0.1 of its mean; a zig-zag node by node has them of the order of the bulge itself. NaN with
+// fewer than three nodes or a mean bulge <= 0 (the side has not moved outward).
+double bulging_roughness(const std::vector<double>& x, const std::vector<double>& y, double column_half_width);
+
 }  // namespace demfdm::fdm_coupled

@@ -32,6 +32,7 @@ struct UnitCellSummary {
   double max_bulging = 0;                 // largest outward displacement of the column side (m)
   double depth_of_max_bulging = 0;        // below the top (m)
   double bulging_depth = 0;               // depth down to which the bulge exceeds half its maximum (m)
+  double bulging_roughness = 0;           // node-scale roughness of the side (bulging_profile.hpp)
   std::uint64_t cycles = 0;
   double wall_time = 0;                   // s
   double max_unbalanced_force_ratio_loading = 0;  // largest FDM ratio sampled while loading (quasi-static check)
