@@ -6,6 +6,7 @@ batch of packings.
 
 Exit codes: 0 ok, 2 DIR is not an ensemble's output (or a setting out of range), 1 other failures."""
 import argparse
+import math
 import os
 import sys
 
@@ -71,13 +72,19 @@ def main(argv):
         note(str(e))
         return EXIT_BAD_INPUT
     bands = bands_of(ensemble)
-    n_band = bands.get("stress_concentration_ratio")
+    # The rule is on n; a column-only footing covers no clay, so it has no n: then on the column's stress (the
+    # plate's), the quantity that footing measures.
+    ruled = "stress_concentration_ratio"
+    n_band = bands.get(ruled)
+    if n_band is None or not math.isfinite(float(n_band.mean[-1])):
+        ruled = "stress_column"
+        n_band = bands.get(ruled)
     n_mean = float(n_band.mean[-1]) if n_band is not None else float("nan")
     n_half = float(n_band.half_width[-1]) if n_band is not None else float("nan")
     verdict = stopping_rule.verdict(n_mean, n_half, len(ensemble.names), len(ensemble.rows), args.min_packings,
                                     args.max_packings, args.target_half_width)
     rule = {"min_packings": args.min_packings, "max_packings": args.max_packings,
-            "target_half_width": args.target_half_width}
+            "target_half_width": args.target_half_width, "quantity": ruled}
     document = ensemble_outputs.summary_document(ensemble, bands, verdict, rule, args.wall_time)
     ensemble_outputs.write_results(os.path.join(args.dir, "results.h5"), ensemble, bands, document)
     ensemble_outputs.write_summary(os.path.join(args.dir, "summary.json"), document)

@@ -1,6 +1,8 @@
 """Whether K packings are enough: the ensemble goes on until the confidence band's half width on the stress
 concentration ratio n at the final settlement is at most `target_half_width` times n (and at least
-`min_packings` packings completed), or until `max_packings` packings have been run."""
+`min_packings` packings completed), or until `max_packings` packings have been run. A column-only footing has no
+n (its plate covers no clay): the rule is then on the column's stress (the caller passes that band; the messages
+say "n" for either)."""
 import math
 from dataclasses import dataclass
 

@@ -28,6 +28,7 @@ dem::ColumnBuilding read_coupled_column(const ScenarioTable& column, const dem::
                  : dem::ColumnMethod::kDeposition;
   c.target_porosity = column.real("target_porosity", 0.16, RealRange::open(0.08, 0.5));
   c.release_shrink = column.real("release_shrink", 0.002, RealRange::closed_open(0.0, 0.1));
+  c.min_grains_across = column.integer("min_grains_across", 20, IntegerRange::closed(1, 100000));
   refuse_key(column, "height", "applies to standalone scenes only: a coupled column fills its bore, whose height "
                                "is 'cell.column_length'");
   return c;

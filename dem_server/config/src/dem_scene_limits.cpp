@@ -46,6 +46,18 @@ void check_dem_scene_limits(const ScenarioTable& root, const CoupledDemScene& sc
                                                    "(plane strain b_c): at most {} m fits",
                                                    r_max, b, 0.5 * b));
       }
+      // Issue 12: a column of grains, not of five. The mean grain diameter (the gradation's mid size, as the DEM
+      // side reports it) at most 2 b / min_grains_across.
+      const std::int64_t across = scene.column.min_grains_across;
+      const double d_mean = r_min + r_max;
+      if (2.0 * b / d_mean < static_cast<double>(across)) {
+        throw gradation.error(max_key, fmt::format("gives a mean grain diameter of {:.3g} mm: {:.1f} grains across "
+                                                   "the column's full width 2 b = {:.3g} mm, fewer than "
+                                                   "dem.column.min_grains_across = {} (at most {:.3g} mm; or lower "
+                                                   "min_grains_across, stating why)",
+                                                   1e3 * d_mean, 2.0 * b / d_mean, 2e3 * b, across,
+                                                   2e3 * b / static_cast<double>(across)));
+      }
       const double porosity = scene.column.method == dem::ColumnMethod::kRadiusExpansion ? scene.column.target_porosity : scene.column.layers.porosity;
       const double r_mean = 0.5 * (r_min + r_max);
       const double estimate = b * cell.column_length * (1.0 - porosity) / (std::numbers::pi * r_mean * r_mean);

@@ -80,6 +80,9 @@ struct ColumnBuilding {
   // Radius expansion: after growing, radii shrink by this fraction to release the stress the growth locked in
   // against the walls (a column at rest is loaded by its own weight only); the column then settles.
   double release_shrink = 0.002;
+  // The fewest mean grain diameters the bore's full width must hold (issue 12: a column of grains, not of five);
+  // checked against the gradation when the scene is read.
+  std::int64_t min_grains_across = 20;
 };
 
 // What was built: the model's ball count and largest overlap ratio after the last settling cycle.
