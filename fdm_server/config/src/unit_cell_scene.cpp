@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
+
+#include "demfdm/fdm/mohr_coulomb_k0_range.hpp"
 
 namespace demfdm::fdm_config {
 namespace {
@@ -11,8 +14,23 @@ namespace {
 // The tables whose every key this reader checks (unknown keys refused, so a typo in any of them is named).
 // [cell], [loading] and [coupling] are read by this side alone (the DEM side gets what it needs of them through
 // the protocol's interface definition; it reads [cell] only to check its gradation against the bore), so this
-// side owns them (scripts/demfdm_orchestrator/server_validation.py checks each table has one owner).
-constexpr std::array<std::string_view, 4> kOwnedTables{"clay", "cell", "loading", "coupling"};
+// side owns them; [column] says what the column is and its stated friction angle (column_settings.hpp) (scripts/demfdm_orchestrator/server_validation.py checks each table has one owner).
+constexpr std::array<std::string_view, 5> kOwnedTables{"clay", "cell", "column", "loading", "coupling"};
+
+// A continuum column starts at the clay's K0 stresses (wished in place: no installation effect), which must lie
+// inside its Mohr-Coulomb strength down to the column's tip.
+void check_continuum_column_start(const ScenarioTable& root, const UnitCellScene& s) {
+  const ClaySettings& c = s.clay;
+  const double buoyant = (s.column.continuum_density - c.water_density) * c.gravity;
+  const double largest = c.consolidation_stress + std::max(buoyant, 0.0) * s.cell.column_length;
+  const fdm::K0Range range = fdm::mohr_coulomb_admissible_k0(s.column.continuum.mohr_coulomb, largest);
+  if (c.k0 < range.low || c.k0 > range.high) {
+    throw root.table("column").table("continuum").error(
+        "friction_angle", fmt::format("gives a column that cannot start at the clay's K0 = {:.4f} (clay.k0; the "
+                                      "continuum column starts at the clay's stresses): allowed {:.4f} <= K0 <= "
+                                      "{:.4f} for this column", c.k0, range.low, range.high));
+  }
+}
 
 }  // namespace
 
@@ -28,6 +46,8 @@ UnitCellScene read_unit_cell_scene(const ScenarioTable& root) {
 
   const auto clay = root.table("clay");
   s.clay = read_clay_settings(clay, s.cell.height);
+  s.column = read_column_settings(root.optional_table("column"), s.cell);
+  if (s.column.is_continuum()) check_continuum_column_start(root, s);
 
   auto& g = s.grid;
   g.column_half_width = s.cell.plane_strain.column_half_width;

@@ -68,7 +68,7 @@ void CoupledFdmSide::set_up() {
   // excess pore pressure from its hydrostatic state and initial zone areas.
   cell_ = build_clay_unit_cell(scene_);
   recorder_ = std::make_unique<UnitCellRecorder>(scene_, cell_);
-  if (scene_.cell.has_column()) interface_ = InterfaceMap(cell_.mesh, scene_.cell);
+  if (scene_.cell.has_column() && !scene_.column.is_continuum()) interface_ = InterfaceMap(cell_.mesh, scene_.cell);
   if (resume_point_) resume_from_checkpoint();
   if (!options_.out_dir.empty()) open_output();  // without --out: no files (SPEC.md section 8)
   started_ = std::chrono::steady_clock::now();
@@ -223,6 +223,8 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
     s.bytes_received_per_cycle = static_cast<double>(cycle_traffic_.bytes_received) / static_cast<double>(cycles_);
   }
   s.receive_wait_time = cycle_traffic_.receive_seconds;
+  // Hughes & Withers' sigma'_r0 and c_u at the depth the column bulged most (none measured: no outward bulge).
+  s.plausibility = column_plausibility(scene_, s.max_bulging > 0.0 ? s.depth_of_max_bulging : ColumnPlausibility::kNone);
   return s;
 }
 

@@ -22,6 +22,31 @@ const std::vector<std::string> kColumns = {
 
 std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
 
+// summary.json's lines of the plausibility band (none when the scene states no column friction angle) and the
+// same figures as results.h5 /results attributes.
+std::string plausibility_lines(const ColumnPlausibility& p, H5File& file) {
+  if (!p.has_band()) return "";
+  const std::vector<std::pair<const char*, double>> figures = {
+      {"column_friction_angle_deg", p.friction_angle_deg},
+      {"priebe_n0", p.priebe_improvement_factor},
+      {"priebe_stress_concentration_ratio", p.priebe_stress_concentration_ratio},
+      {"hughes_withers_limit_stress_Pa", p.hughes_withers_limit_stress},
+      {"hughes_withers_depth_m", p.hughes_withers_depth},
+      {"hughes_withers_lateral_effective_stress_Pa", p.hughes_withers_lateral_effective_stress},
+      {"hughes_withers_undrained_strength_Pa", p.hughes_withers_undrained_strength}};
+  file.ensure_group("/results");
+  std::string lines;
+  for (const auto& [key, value] : figures) {
+    lines += fmt::format("  \"{}\": {},\n", key, json_number(value));
+    file.set_real_attribute("/results", key, value);
+  }
+  lines += fmt::format("  \"hughes_withers_undrained_strength_from\": \"{}\",\n", p.undrained_strength_from);
+  lines += fmt::format("  \"plausibility_band\": \"{}\",\n", column_plausibility_description());
+  file.set_string_attribute("/results", "hughes_withers_undrained_strength_from", p.undrained_strength_from);
+  file.set_string_attribute("/results", "plausibility_band", column_plausibility_description());
+  return lines;
+}
+
 }  // namespace
 
 UnitCellResults::UnitCellResults(const std::string& out_dir, const fdm_config::UnitCellScene& scene, const ScenarioTable* scenario)
@@ -120,6 +145,7 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       "  \"bytes_sent_per_cycle\": {},\n"
       "  \"bytes_received_per_cycle\": {},\n"
       "  \"receive_wait_time_s\": {},\n"
+      "{}"
       "  \"code_version\": \"{}\"\n"
       "}}\n",
       json_number(s.final_settlement), json_number(s.stress_total), json_number(s.stress_column),
@@ -129,7 +155,7 @@ void UnitCellResults::write_summary(const UnitCellSummary& s) {
       json_number(s.excess_pore_pressure_mean), json_number(s.excess_pore_pressure_under_plate),
       s.completion, s.coupling_mode, s.bytes_sent, s.bytes_received,
       json_number(s.bytes_sent_per_cycle), json_number(s.bytes_received_per_cycle), json_number(s.receive_wait_time),
-      code_version());
+      plausibility_lines(s.plausibility, file_), code_version());
   const auto path = std::filesystem::path(out_dir_) / "summary.json";
   const auto tmp = std::filesystem::path(out_dir_) / "summary.json.tmp";
   {

@@ -9,6 +9,7 @@
 #include "demfdm/unit_cell/unit_cell_dimensions.hpp"
 #include "demfdm/fdm/unit_cell.hpp"
 #include "demfdm/fdm_config/clay_settings.hpp"
+#include "demfdm/fdm_config/column_settings.hpp"
 #include "demfdm/fdm_config/material_parameters.hpp"
 
 namespace demfdm::fdm_config {
@@ -58,6 +59,7 @@ struct CouplingSettings {
 struct UnitCellScene {
   UnitCellDimensions cell;
   ClaySettings clay;
+  ColumnSettings column;  // [column]: a DEM column (default) or a continuum one, and its stated friction angle
   fdm::UnitCellGeometry grid;  // geometry filled from `cell`
   LoadingSettings loading;
   CouplingSettings coupling;
@@ -66,7 +68,7 @@ struct UnitCellScene {
   std::string source;
 };
 
-// Reads [cell], [clay], [clay.grid], [loading], [coupling]. The clay's initial state (read_clay_settings in the
+// Reads [cell], [clay], [clay.grid], [column] (column_settings.hpp), [loading], [coupling]. The clay's initial state (read_clay_settings in the
 // .cpp says each key's meaning): sigma'_v = clay.consolidation_stress + gamma' depth, sigma'_h = K0 sigma'_v,
 // hydrostatic pore pressure from the surface; a K0 that puts it outside the model's strength or yield surface is
 // refused naming clay.k0 and the admissible range. Unknown keys in [clay], the FDM side's own table, are refused; in the shared tables [cell], [loading] and [coupling] the keys read here are checked

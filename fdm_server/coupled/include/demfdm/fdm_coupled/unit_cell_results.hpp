@@ -7,6 +7,7 @@
 #include "demfdm/common/history_writer.hpp"
 #include "demfdm/common/scenario_table.hpp"
 #include "demfdm/fdm_config/unit_cell_scene.hpp"
+#include "demfdm/fdm_coupled/column_plausibility.hpp"
 
 namespace demfdm::fdm_coupled {
 
@@ -43,6 +44,9 @@ struct UnitCellSummary {
   std::uint64_t bytes_sent = 0, bytes_received = 0;
   double bytes_sent_per_cycle = 0, bytes_received_per_cycle = 0;
   double receive_wait_time = 0;  // s waiting for (and reading) the DEM side's frames during the cycles
+  // The closed-form band for the stated column friction angle: summary.json's priebe_* and hughes_withers_*
+  // keys and results.h5 /results attributes, left out when the scene states no angle.
+  ColumnPlausibility plausibility;
 };
 
 // DIR/results.h5 (history flushed as the run goes, interface profiles at the snapshot settlements, scene
