@@ -9,6 +9,7 @@
 #include "demfdm/fdm/grid_generation.hpp"
 #include "demfdm/fdm/measurement.hpp"
 #include "demfdm/fdm/solver.hpp"
+#include "test_support.hpp"
 
 namespace demfdm::fdm {
 namespace {
@@ -18,12 +19,7 @@ TEST(elastic_unit_cell, average_stress_and_concentration_ratio_match_exact_solut
   constexpr double Kc = 4.0e7, Gc = 2.0e7, Ks = 5.0e6, Gs = 1.5e6;
   const auto x_lines = join_lines(graded_lines(0.0, b, 4, 1.0), graded_lines(b, B, 12, 1.1));
   FdmModel m = make_model(make_rectangular_grid(x_lines, graded_lines(0.0, H, 12, 1.0)));
-  std::vector<std::int32_t> column, soil;
-  for (std::int32_t z = 0; z < m.grid.zone_count(); ++z) {
-    double cx = 0.0, cy = 0.0;
-    zone_center(m.grid, z, cx, cy);
-    (cx < b ? column : soil).push_back(z);
-  }
+  const auto [column, soil] = test::split_cell_zones(m.grid, b);
   assign_elastic(m, column, {Kc, Gc}, 2000.0);
   assign_elastic(m, soil, {Ks, Gs}, 1800.0);
   fix_nodes(m, nodes_at_y(m.grid, 0.0), fixity::y);

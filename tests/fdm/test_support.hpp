@@ -39,4 +39,18 @@ inline Grid distorted_grid(double width, double height, std::int32_t nx, std::in
   return g;
 }
 
+// The zones of a unit cell's grid left (column) and right (soil) of x = b, by their centroids.
+struct CellZones {
+  std::vector<std::int32_t> column, soil;
+};
+inline CellZones split_cell_zones(const Grid& grid, double b) {
+  CellZones zones;
+  for (std::int32_t z = 0; z < grid.zone_count(); ++z) {
+    double cx = 0.0, cy = 0.0;
+    zone_center(grid, z, cx, cy);
+    (cx < b ? zones.column : zones.soil).push_back(z);
+  }
+  return zones;
+}
+
 }  // namespace demfdm::fdm::test

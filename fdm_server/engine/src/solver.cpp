@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "demfdm/core/instability_error.hpp"
 #include "demfdm/fdm/elastic_model.hpp"
@@ -102,6 +103,31 @@ void stiffness_row_sums(const FdmModel& m, std::vector<double>& row_sum, std::ve
   // Reported cycles are 1-based: the cycle in progress (m.cycle counts completed cycles).
   throw InstabilityError(static_cast<std::uint64_t>(m.cycle + 1), "zone", static_cast<std::uint64_t>(z), "area",
                          0.5 * twice_area, "m^2 <= 0 (inverted)");
+}
+
+// The second half of the mixed discretization (Marti & Cundall 1982, "Mixed discretization procedure for
+// accurate modelling of plastic collapse", Int. J. Numer. Anal. Meth. Geomech. 6; FLAC's theory manual: the
+// isotropic stress and strain are constant over the quadrilateral, the deviatoric parts per triangle): the
+// volumetric increment is averaged before the constitutive update (zone_pass), and a plastic return that
+// changes the mean stress leaves the two triangles of an overlay with different mean stresses; each is set to
+// their area-weighted mean, its deviator kept. Without it a dilatant Mohr-Coulomb zone (psi > 0) grows a
+// mean-stress mode that the grid's volumetric averaging cannot see: measured, a c = 0, phi = 42 deg column of
+// psi = 8 to 42 deg in the elastic unit cell (scenarios/elastic_unit_cell_monolithic.toml's column made
+// Mohr-Coulomb) stopped on a node moving a quarter zone per cycle within 240-1 370 cycles. (psi = 0: the shear
+// return keeps the mean stress, and nothing changes.)
+void average_overlay_mean_stress(const TriangleGradients (&g)[4], double (&sxx)[4], double (&syy)[4],
+                                 double (&szz)[4]) {
+  for (int o = 0; o < 2; ++o) {
+    const int t0 = 2 * o, t1 = 2 * o + 1;
+    const double p0 = (sxx[t0] + syy[t0] + szz[t0]) / 3.0;
+    const double p1 = (sxx[t1] + syy[t1] + szz[t1]) / 3.0;
+    const double mean = (g[t0].twice_area * p0 + g[t1].twice_area * p1) / (g[t0].twice_area + g[t1].twice_area);
+    for (const auto& [t, p] : {std::pair{t0, p0}, std::pair{t1, p1}}) {
+      sxx[t] += mean - p;
+      syy[t] += mean - p;
+      szz[t] += mean - p;
+    }
+  }
 }
 
 // The zone pass for the zones of one constitutive model (compile-time), strain mode and pore-fluid presence.
@@ -216,10 +242,12 @@ void zone_pass(FdmModel& m, const std::vector<std::int32_t>& zones, double dt) {
                                  p.bulk_modulus - 2.0 * p.shear_modulus / 3.0, 2.0 * p.shear_modulus);
       }
     } else if constexpr (Model == ConstitutiveModel::mohr_coulomb) {
+      const MohrCoulombConstants& k = m.mohr_coulomb_constants[mat];
       for (int t = 0; t < 4; ++t) {
-        yielded |= mohr_coulomb_stress_increment(sxx[t], syy[t], szz[t], sxy[t], dxx[t], dyy[t], dxy[t],
-                                                 m.mohr_coulomb_constants[mat]);
+        yielded |= mohr_coulomb_stress_increment(sxx[t], syy[t], szz[t], sxy[t], dxx[t], dyy[t], dxy[t], k);
       }
+      // A dilatant return (psi > 0) changes the mean stress, by another amount in each triangle of an overlay.
+      if (yielded != 0 && k.n_psi != 1.0) average_overlay_mean_stress(g, sxx, syy, szz);
     }
     for (int t = 0; t < 4; ++t) {
       if constexpr (Model != ConstitutiveModel::modified_cam_clay) {
