@@ -3,7 +3,7 @@
 //       serves the FDM side of a coupled unit-cell run (protocol/SPEC.md section 8)
 //   fdm_server run SCENE.toml --out DIR [--time-step S]
 //       a standalone FDM scene; for a unit-cell scene (one with [cell]) its clay alone, without the column:
-//       the untreated reference of the coupled run
+//       the untreated reference of the coupled run; with column.model = "continuum", clay and column in one grid
 //   fdm_server validate SCENE.toml
 //       checks a scene as fdm_server reads it (exit 0, or 2 with the error)
 //   fdm_server validate --print-owned-tables

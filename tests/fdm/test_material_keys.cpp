@@ -158,10 +158,54 @@ TEST(material_keys, the_reader_refuses_unknown_keys_of_its_own_table_only) {
   });
   EXPECT_NE(range.find("key 'coupling.mode'"), std::string::npos) << range;
   const auto owned = unit_cell_owned_tables();
-  ASSERT_EQ(owned.size(), 4u);
-  for (const std::string_view table : {"clay", "cell", "loading", "coupling"}) {
+  ASSERT_EQ(owned.size(), 5u);
+  for (const std::string_view table : {"clay", "cell", "column", "loading", "coupling"}) {
     EXPECT_NE(std::find(owned.begin(), owned.end(), table), owned.end()) << table;
   }
+}
+
+// [column] (column_settings.hpp): the stated friction angle of a DEM column, or a continuum column's material.
+TEST(material_keys, the_column_table_states_an_angle_or_a_continuum_and_refuses_the_rest) {
+  const std::string mc = "young = 3.0e6\npoisson = 0.3\ncohesion = 3.0e4";  // k0 = 0.6 inside it at 100 kPa
+  const auto read = [&](const std::string& column) {
+    return read_unit_cell_scene(ScenarioTable::from_string(unit_cell_scene("mohr_coulomb", mc, column), "t.toml"));
+  };
+  EXPECT_FALSE(read("").column.states_friction_angle());  // no table: a DEM column, no band
+  const auto dem = read("[column]\nfriction_angle = 42.1\n");
+  EXPECT_FALSE(dem.column.is_continuum());
+  EXPECT_DOUBLE_EQ(dem.column.friction_angle_deg, 42.1);
+  const std::string continuum_table = "[column.continuum]\nyoung = 1.74e8\npoisson = 0.3\nfriction_angle = 42.1\n"
+                                      "dilation_angle = 23.84\ncohesion = 0.0\ndensity = 2173.0\n";
+  const auto continuum = read("[column]\nmodel = \"continuum\"\n" + continuum_table);
+  EXPECT_TRUE(continuum.column.is_continuum());
+  EXPECT_NEAR(continuum.column.friction_angle_deg, 42.1, 1e-12);
+  EXPECT_DOUBLE_EQ(continuum.column.continuum_density, 2173.0);
+  struct Refused {
+    std::string column, names;
+  };
+  for (const Refused& r : std::vector<Refused>{
+           {"[column]\nfriction_angle = 95.0\n", "key 'column.friction_angle' = 95"},
+           {"[column]\nfriction_anlge = 42.0\n", "unknown key 'column.friction_anlge'"},
+           {"[column]\nmodel = \"clumps\"\n", "key 'column.model'"},
+           {"[column]\nmodel = \"continuum\"\n", "column.continuum"},
+           {"[column]\nmodel = \"continuum\"\nfriction_angle = 42.0\n" + continuum_table, "column.friction_angle"},
+           {"[column]\nmodel = \"continuum\"\n" + continuum_table + "pore_fluid_stiffness = 1.0e6\n",
+            "column.continuum.pore_fluid_stiffness"},
+           {"[column]\nmodel = \"continuum\"\n" + continuum_table + "tension = 1.0\n",
+            "unknown key 'column.continuum.tension'"}}) {
+    const std::string e = error_of([&] { read(r.column); });
+    EXPECT_NE(e.find(r.names), std::string::npos) << r.column << " -> " << e;
+  }
+  // A continuum column needs a column.
+  const std::string untreated = error_of([&] {
+    read_unit_cell_scene(ScenarioTable::from_string(
+        "[cell]\ncell_radius = 0.15\ncolumn_radius = 0.03\nheight = 0.2\ncolumn_length = 0.0\n[clay]\n"
+        "model = \"mohr_coulomb\"\n[clay.mohr_coulomb]\n" + mc +
+            "\n[loading]\ntarget_settlement = 0.001\nfooting_velocity = 0.05\n[column]\nmodel = \"continuum\"\n" +
+            continuum_table, "t.toml"));
+  });
+  EXPECT_NE(untreated.find("key 'column.model'"), std::string::npos) << untreated;
+  EXPECT_NE(untreated.find("cell.column_length > 0"), std::string::npos) << untreated;
 }
 
 }  // namespace

@@ -846,7 +846,7 @@ class RealServerTest(ScratchTestCase):
         import demfdm_orchestrator.server_validation as server_validation
         code, owned = self.owned_tables("fdm_server")
         self.assertEqual(code, 0)
-        for table in ("clay", "cell", "loading", "coupling"):
+        for table in ("clay", "cell", "column", "loading", "coupling"):
             self.assertIn(table, owned)
         for name in owned:
             self.assertNotIn(name.split(".")[0], server_validation.SHARED_TABLES + server_validation.ORCHESTRATOR_TABLES)

@@ -36,7 +36,8 @@ void place_footing(const fdm_config::UnitCellScene& scene, ClayUnitCell& cell) {
     const double tol = 1e-9 * B;
     std::vector<std::int32_t> free_top;
     for (std::int32_t n : cell.mesh.top_nodes) {
-      const bool under = !scene.cell.has_column() && grid.x[static_cast<std::size_t>(n)] <= b + tol;
+      const bool in_grid = !scene.cell.has_column() || scene.column.is_continuum();  // the column's top is the grid's
+      const bool under = in_grid && grid.x[static_cast<std::size_t>(n)] <= b + tol;
       (under ? cell.footing_nodes : free_top).push_back(n);
     }
     cell.footing_width = b;
@@ -54,7 +55,8 @@ void place_footing(const fdm_config::UnitCellScene& scene, ClayUnitCell& cell) {
 
 fdm::UnitCellMesh clay_unit_cell_mesh(const fdm_config::UnitCellScene& scene) {
   const fdm::UnitCellGeometry& g = scene.grid;
-  return scene.cell.has_column() ? fdm::make_unit_cell_mesh(g) : fdm::make_untreated_cell_mesh(g);
+  if (!scene.cell.has_column()) return fdm::make_untreated_cell_mesh(g);
+  return scene.column.is_continuum() ? fdm::make_continuum_column_mesh(g) : fdm::make_unit_cell_mesh(g);
 }
 
 ClayUnitCell build_clay_unit_cell(const fdm_config::UnitCellScene& scene) {
@@ -62,13 +64,25 @@ ClayUnitCell build_clay_unit_cell(const fdm_config::UnitCellScene& scene) {
   cell.mesh = clay_unit_cell_mesh(scene);
   cell.model = fdm::make_model(cell.mesh.grid);
   auto& m = cell.model;
-  const auto zones = fdm::all_zones(m);
   const auto& clay = scene.clay;
+  std::vector<std::int32_t> zones = fdm::all_zones(m);
+  if (scene.column.is_continuum()) {
+    cell.column_zones = fdm::column_zones(cell.mesh.grid, scene.grid);
+    std::vector<std::uint8_t> in_column(zones.size(), 0);
+    for (std::int32_t z : cell.column_zones) in_column[static_cast<std::size_t>(z)] = 1;
+    std::erase_if(zones, [&](std::int32_t z) { return in_column[static_cast<std::size_t>(z)] != 0; });
+    fdm_config::assign_material(m, cell.column_zones, scene.column.continuum, scene.column.continuum_density);
+    for (std::int32_t z : zones_with_an_edge_on(cell.mesh.grid, cell.mesh.top_nodes)) {
+      if (in_column[static_cast<std::size_t>(z)] != 0) cell.column_top_zones.push_back(z);
+    }
+    cell.column_side_nodes = cell.mesh.interface_nodes;
+  }
   fdm_config::assign_material(m, zones, clay.material, clay.density);
   m.settings.local_damping = clay.local_damping;
   m.settings.gravity_y = -clay.gravity;
-  fdm::set_saturated_geostatic_state(m, zones, scene.cell.height, clay.consolidation_stress, clay.water_density,
-                                     clay.k0);
+  // Each zone at its own density: a continuum column starts at the clay's K0 state (wished in place).
+  fdm::set_saturated_geostatic_state(m, fdm::all_zones(m), scene.cell.height, clay.consolidation_stress,
+                                     clay.water_density, clay.k0);
   cell.hydrostatic_pore_pressure = m.zones.pore_pressure;
   if (clay.material.model == fdm::ConstitutiveModel::modified_cam_clay) {
     const auto& state = clay.material.cam_clay_state;

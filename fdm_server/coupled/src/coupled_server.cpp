@@ -42,6 +42,10 @@ CoupledServeResult serve_coupled_session(const protocol::ServerOptions& options,
     if (!scene->cell.has_column()) {
       throw root->error("cell.column_length", "= 0: a coupled run needs a column (run the untreated cell with `fdm_server run`)");
     }
+    if (scene->column.is_continuum()) {
+      throw root->error("column.model", "= \"continuum\": the column is in the FDM grid, nothing to couple (run the "
+                                        "scene with `fdm_server run`; a coupled run needs column.model = \"dem\")");
+    }
     session.token = protocol::read_token(options.token_file);
     if (!options.out_dir.empty()) {
       protocol::ensure_out_dir(options.out_dir);
@@ -129,9 +133,11 @@ int run_untreated_cell(const std::string& path, const std::string& out_dir, doub
     auto root = load_scene(path);
     fdm_config::UnitCellScene scene = fdm_config::read_unit_cell_scene(root);
     // No column; its width b stays: the untreated grid has the treated one's lines, and a column-only footing
-    // is b wide.
-    scene.cell.column_length = 0.0;
-    scene.cell.area_ratio = 0.0;
+    // is b wide. A continuum column stays: it is part of the grid.
+    if (!scene.column.is_continuum()) {
+      scene.cell.column_length = 0.0;
+      scene.cell.area_ratio = 0.0;
+    }
     protocol::ensure_out_dir(out_dir);
     const OutputDirLock lock(out_dir, OutputDirLock::Mode::kExclusive);
     install_stop_signal_handlers();

@@ -10,6 +10,7 @@
 #include "demfdm/fdm/coupling.hpp"
 #include "demfdm/fdm/solver.hpp"
 #include "demfdm/fdm_coupled/bulging_profile.hpp"
+#include "demfdm/fdm_coupled/continuum_column_load.hpp"
 #include "demfdm/fdm_coupled/state_stream.hpp"
 
 namespace demfdm::fdm_coupled {
@@ -19,7 +20,24 @@ UnitCellRecorder::UnitCellRecorder(const fdm_config::UnitCellScene& scene, const
       footing_width_(cell.footing_width),
       coupling_(scene.coupling),
       excess_pore_pressure_(cell.model, cell.hydrostatic_pore_pressure, cell.zones_under_plate),
-      hydrostatic_pore_pressure_(cell.hydrostatic_pore_pressure) {}
+      hydrostatic_pore_pressure_(cell.hydrostatic_pore_pressure),
+      column_top_zones_(cell.column_top_zones),
+      column_side_nodes_(cell.column_side_nodes) {}
+
+void UnitCellRecorder::side_profile(const InterfaceMap& map, const fdm::FdmModel& model, std::vector<double>& x,
+                                    std::vector<double>& y) const {
+  if (column_side_nodes_.empty()) {
+    x = map.side_x(model);
+    y = map.side_y(model);
+    return;
+  }
+  x.clear();
+  y.clear();
+  for (auto it = column_side_nodes_.rbegin(); it != column_side_nodes_.rend(); ++it) {
+    x.push_back(model.nodes.x[static_cast<std::size_t>(*it)]);
+    y.push_back(model.nodes.y[static_cast<std::size_t>(*it)]);
+  }
+}
 
 void UnitCellRecorder::open_files(const std::string& out_dir, const fdm_config::UnitCellScene& scene,
                                   const ScenarioTable* scenario, const fdm::FdmModel& model) {
@@ -43,6 +61,11 @@ void UnitCellRecorder::measure_clay(std::uint64_t cycle, const fdm::FdmModel& m,
   r.time = time;
   r.settlement = settlement;
   r.load_clay = fdm::footing_reaction(m, footing_nodes) * cell_.thickness;
+  if (!column_top_zones_.empty()) {
+    // A continuum column: no reply, its load is its top zones' (the footing's reaction less it is the clay's).
+    column_load_ = continuum_column_load(m, column_top_zones_) * cell_.thickness;
+    r.load_clay -= column_load_;
+  }
   part.sample = cycle % static_cast<std::uint64_t>(coupling_.history_interval) == 0 || cycle <= 1 || last_cycle;
   // The unbalanced force ratio costs a pass over the grid: only on the rows written.
   if (part.sample) {
@@ -111,7 +134,9 @@ std::optional<std::string> UnitCellRecorder::snapshot_due(std::uint64_t cycle, d
   if (next_snapshot_ >= s.size() || settlement + 1e-15 < s[next_snapshot_]) return std::nullopt;
   while (next_snapshot_ < s.size() && settlement + 1e-15 >= s[next_snapshot_]) ++next_snapshot_;
   if (results_) {
-    results_->interface_profile(snapshots_written_++, settlement, cycle, map.side_x(model), map.side_y(model));
+    std::vector<double> x, y;
+    side_profile(map, model, x, y);
+    results_->interface_profile(snapshots_written_++, settlement, cycle, x, y);
     grid_output_->snapshot(model);
   }
   return fmt::format("settlement-{:.3f}mm", settlement * 1000.0);
@@ -120,8 +145,10 @@ std::optional<std::string> UnitCellRecorder::snapshot_due(std::uint64_t cycle, d
 void UnitCellRecorder::write_final_state(double settlement, std::uint64_t cycles, const InterfaceMap& map,
                                          const fdm::FdmModel& model) {
   if (!results_) return;
-  if (map.has_side()) {
-    results_->interface_profile(snapshots_written_++, settlement, cycles, map.side_x(model), map.side_y(model));
+  if (map.has_side() || !column_side_nodes_.empty()) {
+    std::vector<double> x, y;
+    side_profile(map, model, x, y);
+    results_->interface_profile(snapshots_written_++, settlement, cycles, x, y);
   }
   grid_output_->snapshot(model);
   grid_file_->flush();
@@ -139,8 +166,10 @@ UnitCellSummary UnitCellRecorder::summary(double settlement, const InterfaceMap&
                                      : std::numeric_limits<double>::quiet_NaN();
   // Bulging: outward displacement of the column side (x - b) against depth below the current top, averaged over
   // coupling.bulging_window (bulging_profile.hpp says why node values alone are not the measure).
-  const BulgingSummary bulge = summarize_bulging(window_averaged_bulging(
-      map.side_x(model), map.side_y(model), cell_.plane_strain.column_half_width, coupling_.bulging_window));
+  std::vector<double> x, y;
+  side_profile(map, model, x, y);
+  const BulgingSummary bulge = summarize_bulging(
+      window_averaged_bulging(x, y, cell_.plane_strain.column_half_width, coupling_.bulging_window));
   s.max_bulging = bulge.max_bulging;
   s.depth_of_max_bulging = bulge.depth_of_max_bulging;
   s.bulging_depth = bulge.bulging_depth;

@@ -1,5 +1,6 @@
 #include "demfdm/fdm/unit_cell.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -9,7 +10,12 @@
 
 namespace demfdm::fdm {
 
-UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& g) {
+namespace {
+
+// The treated cell's lines and node lists. with_column_zones: the bore is filled with zones (a continuum column
+// in the same grid): zones_under_column across it whatever the column's length, the symmetry axis x = 0 a
+// boundary over the whole height, and the interface only the column side (no segments: nothing is exchanged).
+UnitCellMesh make_cell_mesh(const UnitCellGeometry& g, bool with_column_zones) {
   const double b = g.column_half_width, B = g.cell_half_width, H = g.height, L = g.column_length;
   if (!(b > 0.0) || !(B > b) || !(H > 0.0) || !(L > 0.0) || !std::isfinite(B) || !std::isfinite(H) ||
       !std::isfinite(L)) {
@@ -20,15 +26,18 @@ UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& g) {
   }
   const bool floating = L < H;
   const double tip = floating ? H - L : 0.0;
-  const std::int32_t nu = floating ? g.zones_under_column : 0;
+  const bool lines_under_column = floating || with_column_zones;
+  const std::int32_t nu = lines_under_column ? g.zones_under_column : 0;
   std::vector<double> x_lines = graded_lines(b, B, g.zones_across, g.across_ratio);
-  if (floating) x_lines = join_lines(graded_lines(0.0, b, nu, 1.0), x_lines);
+  if (lines_under_column) x_lines = join_lines(graded_lines(0.0, b, nu, 1.0), x_lines);
   // Along the column from the top down: graded_lines runs upward, so reverse the ratio.
   std::vector<double> y_lines = graded_lines(tip, H, g.zones_along_column, 1.0 / g.along_ratio);
   const std::int32_t nb = floating ? g.zones_below_tip : 0;
   if (floating) y_lines = join_lines(graded_lines(0.0, tip, nb, 1.0), y_lines);
   UnitCellMesh mesh;
-  mesh.grid = make_structured_grid(x_lines, y_lines, [&](std::int32_t i, std::int32_t j) { return i >= nu || j < nb; });
+  mesh.grid = make_structured_grid(x_lines, y_lines, [&](std::int32_t i, std::int32_t j) {
+    return with_column_zones || i >= nu || j < nb;
+  });
   const Grid& grid = mesh.grid;
   const double tol = 1e-9 * B;
   // Column side, top down: the nodes on x = b, found in one pass over the grid, then row by row (a pass over
@@ -40,7 +49,7 @@ UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& g) {
     }
   }
   const std::size_t side_count = mesh.interface_nodes.size();
-  if (floating) {
+  if (floating && !with_column_zones) {
     const std::vector<std::int32_t> at_tip = nodes_where(grid, [&](double, double y) { return std::abs(y - tip) <= tol; });
     for (std::size_t i = static_cast<std::size_t>(nu); i-- > 0;) {
       for (std::int32_t id : at_tip) {
@@ -48,20 +57,37 @@ UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& g) {
       }
     }
   }
-  for (std::size_t k = 0; k + 1 < mesh.interface_nodes.size(); ++k) {
+  for (std::size_t k = 0; !with_column_zones && k + 1 < mesh.interface_nodes.size(); ++k) {
     mesh.segments.push_back({mesh.interface_nodes[k], mesh.interface_nodes[k + 1],
                              k + 1 < side_count ? SegmentKind::column_side : SegmentKind::column_base});
   }
   mesh.top_nodes = nodes_at_y(grid, H, tol);
   mesh.base_nodes = nodes_at_y(grid, 0.0, tol);
   mesh.outer_nodes = nodes_at_x(grid, B, tol);
-  if (floating) mesh.axis_nodes = nodes_at_x(grid, 0.0, tol);
+  if (lines_under_column) mesh.axis_nodes = nodes_at_x(grid, 0.0, tol);
   // Last, so the node lists above are found on the regular lines (their nodes do not move).
   if (g.distortion != 0.0) {
     distort_interior_nodes(mesh.grid, g.distortion, g.distortion_seed);
     validate_grid(mesh.grid);
   }
   return mesh;
+}
+
+}  // namespace
+
+UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& g) { return make_cell_mesh(g, false); }
+
+UnitCellMesh make_continuum_column_mesh(const UnitCellGeometry& g) { return make_cell_mesh(g, true); }
+
+std::vector<std::int32_t> column_zones(const Grid& grid, const UnitCellGeometry& g) {
+  const double tip = std::max(0.0, g.height - g.column_length);
+  std::vector<std::int32_t> zones;
+  for (std::int32_t z = 0; z < grid.zone_count(); ++z) {
+    double cx = 0.0, cy = 0.0;
+    zone_center(grid, z, cx, cy);
+    if (cx < g.column_half_width && cy > tip) zones.push_back(z);
+  }
+  return zones;
 }
 
 void apply_unit_cell_boundaries(FdmModel& model, const UnitCellMesh& mesh, double footing_velocity) {

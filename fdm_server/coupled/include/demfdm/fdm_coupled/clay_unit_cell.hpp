@@ -24,9 +24,15 @@ struct ClayUnitCell {
   // nodes with x <= b of an untreated cell, none beside a column, whose plate is the DEM side's) and its width.
   std::vector<std::int32_t> footing_nodes;
   double footing_width = 0.0;
+  // A continuum column (column.model = "continuum", make_continuum_column_mesh): its zones, those of its top row
+  // (their stress is the footing's load on the column: continuum_column_load.hpp) and the column side's nodes
+  // from the top down (its bulging). Empty for a DEM column or none.
+  std::vector<std::int32_t> column_zones, column_top_zones, column_side_nodes;
 };
 
-// Without a column (cell.column_length = 0) the cell is a plain block: no interface nodes.
+// Without a column (cell.column_length = 0) the cell is a plain block: no interface nodes. With a continuum
+// column the bore is filled with its zones (its material, the clay's K0 stresses at its own density, drained):
+// one grid, no interface either.
 ClayUnitCell build_clay_unit_cell(const fdm_config::UnitCellScene& scene);
 
 // The cell's mesh alone (the grid's lines and the node lists), as build_clay_unit_cell makes it: what a

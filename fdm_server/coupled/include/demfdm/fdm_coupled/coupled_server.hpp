@@ -32,8 +32,9 @@ int validate_scene(const std::string& path);
 int print_owned_tables();
 
 // Runs the clay-only cell of a unit-cell scene (no column, same clay and loading) into `out_dir`:
-// the untreated reference of a coupled run. `time_step` s per cycle (the coupled run's, for a like-for-like
-// loading rate).
+// the untreated reference of a coupled run. With column.model = "continuum" the column stays, in the same grid
+// (the continuum column to compare the DEM column with). `time_step` s per cycle (the coupled run's, for a
+// like-for-like loading rate).
 int run_untreated_cell(const std::string& path, const std::string& out_dir, double time_step, bool quiet);
 
 // True when the file is a unit-cell scene (has a [cell] table), as opposed to a standalone FDM scene.

@@ -63,6 +63,10 @@ class UnitCellRecorder {
   void load(std::istream& in);
 
  private:
+  // The column side's node positions, bottom to top: the interface's (DEM column) or the continuum column's.
+  void side_profile(const InterfaceMap& map, const fdm::FdmModel& model, std::vector<double>& x,
+                    std::vector<double>& y) const;
+
   UnitCellDimensions cell_;
   double footing_width_ = 0.0;  // loading.footing's width: B (whole cell) or b (column only)
   fdm_config::CouplingSettings coupling_;
@@ -71,6 +75,8 @@ class UnitCellRecorder {
   std::unique_ptr<fdm_server::FdmGridOutput> grid_output_;
   ExcessPorePressureGauge excess_pore_pressure_;
   std::vector<double> hydrostatic_pore_pressure_;  // for fdm.h5's excess_pore_pressure field
+  // A continuum column in the grid (ClayUnitCell): the zones whose stress is its load, its side from the top down.
+  std::vector<std::int32_t> column_top_zones_, column_side_nodes_;
   // Clay part of the history rows of the last two cycles, at index cycle % 2.
   struct ClayPart {
     UnitCellHistoryRow row;

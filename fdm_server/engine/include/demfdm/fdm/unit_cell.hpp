@@ -51,6 +51,15 @@ struct UnitCellMesh {
 // interior nodes move: the interface, the footing, the base and the outer wall keep their lines.
 UnitCellMesh make_unit_cell_mesh(const UnitCellGeometry& geometry);
 
+// The cell of make_unit_cell_mesh with its bore filled by zones: a continuum column in the same grid as the clay
+// (zones_under_column across 0 <= x <= b over the whole height, the symmetry axis x = 0 in axis_nodes).
+// interface_nodes lists the column side x = b from the top down to the tip (where the column meets the clay: the
+// bulging is measured there); there are no segments. Throws as make_unit_cell_mesh.
+UnitCellMesh make_continuum_column_mesh(const UnitCellGeometry& geometry);
+
+// The zones of such a grid inside the column (centroid at x < b, above the tip).
+std::vector<std::int32_t> column_zones(const Grid& grid, const UnitCellGeometry& geometry);
+
 // The untreated cell's grid (no column): one block over 0 <= x <= B with zones_across + zones_under_column
 // zones across and zones_along_column along; distorted like the treated one (geometry.distortion).
 UnitCellMesh make_untreated_cell_mesh(const UnitCellGeometry& geometry);
