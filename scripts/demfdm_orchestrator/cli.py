@@ -190,7 +190,18 @@ def side_command(label, override, bin_dir):
     return [path], True
 
 
+def _refuse_continuum_column(scene):
+    """A scene whose column is in the FDM grid (column.model = "continuum") has nothing to couple: named, exit 2,
+    before either side's validation asks it for a [dem] table it need not have."""
+    column = scenario_file.load_scenario(scene).get("column", {})
+    if isinstance(column, dict) and column.get("model") == "continuum":
+        raise OrchestratorError(f"scenario error: {scene}: key 'column.model' = \"continuum\": the column is in the FDM "
+                                f"grid, there is nothing to couple; run it with `fdm_server run {scene} --out DIR` "
+                                f"(a coupled run needs column.model = \"dem\")")
+
+
 def _validate_sides(commands, scene, console):
+    _refuse_continuum_column(scene)
     for label, (argv, own) in commands.items():
         if own:
             server_validation.validate_with_server(f"{label}_server", argv, scene, console.note)

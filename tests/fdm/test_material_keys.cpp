@@ -180,6 +180,10 @@ TEST(material_keys, the_column_table_states_an_angle_or_a_continuum_and_refuses_
   EXPECT_TRUE(continuum.column.is_continuum());
   EXPECT_NEAR(continuum.column.friction_angle_deg, 42.1, 1e-12);
   EXPECT_DOUBLE_EQ(continuum.column.continuum_density, 2173.0);
+  // The coupling check's stand-in DEM side (tests/continuum_column) reads its own [column.elastic].
+  const auto stand_in = read("[column]\nmodel = \"elastic_continuum\"\n[column.elastic]\nyoung = 3.0e7\n");
+  EXPECT_EQ(stand_in.column.model, ColumnModel::elastic_continuum);
+  EXPECT_FALSE(stand_in.column.states_friction_angle());
   struct Refused {
     std::string column, names;
   };
@@ -187,6 +191,7 @@ TEST(material_keys, the_column_table_states_an_angle_or_a_continuum_and_refuses_
            {"[column]\nfriction_angle = 95.0\n", "key 'column.friction_angle' = 95"},
            {"[column]\nfriction_anlge = 42.0\n", "unknown key 'column.friction_anlge'"},
            {"[column]\nmodel = \"clumps\"\n", "key 'column.model'"},
+           {"[column]\nmodel = \"elastic_continuum\"\nfriction_angle = 40.0\n", "key 'column.friction_angle'"},
            {"[column]\nmodel = \"continuum\"\n", "column.continuum"},
            {"[column]\nmodel = \"continuum\"\nfriction_angle = 42.0\n" + continuum_table, "column.friction_angle"},
            {"[column]\nmodel = \"continuum\"\n" + continuum_table + "pore_fluid_stiffness = 1.0e6\n",

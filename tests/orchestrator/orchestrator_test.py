@@ -602,6 +602,17 @@ class ServerValidationTest(ScratchTestCase):
         self.assertIn("[fdm] fake fdm: complete after cycle 20", done.stdout)
         self.assertEqual(self.demfdm("validate", TINY, "--bin-dir", bin_dir, "--quick").returncode, 0)
 
+    def test_a_continuum_column_scene_is_refused_naming_column_model(self):
+        # column.model = "continuum" puts the column in the FDM grid (`fdm_server run`): nothing to couple.
+        bin_dir = self.fake_bin_dir()
+        scene = self.write_scenario(open(TINY, encoding="utf-8").read() + '\n[column]\nmodel = "continuum"\n')
+        for args in (["run", scene, "--out", self.out], ["validate", scene]):
+            done = self.demfdm(*args, "--bin-dir", bin_dir)
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertIn(f"scenario error: {scene}: key 'column.model' = \"continuum\"", done.stderr)
+            self.assertIn("fdm_server run", done.stderr)
+            self.assertFalse(os.path.exists(self.out))
+
     def test_invalid_scenario_stops_before_launch_with_the_servers_message(self):
         bin_dir = self.fake_bin_dir()
         bad = self.write_scenario('[fake]\ninvalid = ["fdm"]\n')

@@ -7,8 +7,17 @@ namespace demfdm::fdm_config {
 ColumnSettings read_column_settings(const std::optional<ScenarioTable>& column, const UnitCellDimensions& cell) {
   ColumnSettings s;
   if (!column) return s;
-  s.model = column->string("model", "dem", {"dem", "continuum"}) == "continuum" ? ColumnModel::continuum
-                                                                               : ColumnModel::dem;
+  const std::string model = column->string("model", "dem", {"dem", "elastic_continuum", "continuum"});
+  s.model = model == "continuum"           ? ColumnModel::continuum
+            : model == "elastic_continuum" ? ColumnModel::elastic_continuum
+                                           : ColumnModel::dem;
+  if (s.model == ColumnModel::elastic_continuum) {
+    if (column->contains("elastic")) column->ignore("elastic");  // the stand-in DEM side's table
+    if (column->contains("friction_angle")) {
+      throw column->error("friction_angle", "applies to a granular column (column.model = \"dem\"): an elastic "
+                                            "column has none");
+    }
+  }
   if (!s.is_continuum()) {
     if (column->contains("continuum")) column->ignore("continuum");  // kept to switch to, as unused clay tables
     // The engine's Mohr-Coulomb range (material_parameters.cpp), so one angle serves both column models.

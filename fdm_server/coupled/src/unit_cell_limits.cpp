@@ -46,7 +46,9 @@ bool graded_lines_resolved(double start, double end, std::int32_t zones, double 
 void check_unit_cell_limits(const ScenarioTable& root, const fdm_config::UnitCellScene& scene) {
   const auto& g = scene.grid;
   const bool floating = g.column_length < g.height;
-  const double across = static_cast<double>(g.zones_across) + (floating ? g.zones_under_column : 0);
+  // Zones under the column: below a floating one, and the whole column's with column.model = "continuum".
+  const bool under_column = floating || scene.column.is_continuum();
+  const double across = static_cast<double>(g.zones_across) + (under_column ? g.zones_under_column : 0);
   const double along = static_cast<double>(g.zones_along_column) + (floating ? g.zones_below_tip : 0);
   const double bytes = across * along * kBytesPerZone;
   const double memory = machine_memory();

@@ -11,9 +11,11 @@
 namespace demfdm::fdm_config {
 
 // What the column of a unit cell is (column.model): a DEM assembly coupled through the interface (the main
-// job), or a Mohr-Coulomb continuum in the same FDM grid as the clay (the continuum column to compare with,
-// run by `fdm_server run`: scenarios/stone_column_continuum.toml).
-enum class ColumnModel : std::uint8_t { dem, continuum };
+// job); the elastic continuum that plays the DEM side in the coupling check (tests/continuum_column, its
+// [column.elastic] is that program's: scenarios/elastic_unit_cell_coupled.toml), coupled alike; or a
+// Mohr-Coulomb continuum in the same FDM grid as the clay (the continuum column to compare with, run by
+// `fdm_server run`: scenarios/stone_column_continuum.toml).
+enum class ColumnModel : std::uint8_t { dem, elastic_continuum, continuum };
 
 struct ColumnSettings {
   ColumnModel model = ColumnModel::dem;
@@ -29,7 +31,8 @@ struct ColumnSettings {
 };
 
 // Reads the optional [column] table of a unit-cell scene (absent: a DEM column, no stated angle):
-//   model            "dem" (default) or "continuum"
+//   model            "dem" (default), "elastic_continuum" (the coupling check's stand-in; [column.elastic] is
+//                    its table, not read here) or "continuum"
 //   friction_angle   deg, 0 < phi < 85: the DEM column's peak angle as calibrated (model = "dem" only)
 //   [column.continuum] (model = "continuum", required): young, poisson (or bulk_modulus, shear_modulus),
 //                    friction_angle (0, 85) deg, dilation_angle [0, friction_angle], cohesion >= 0,
