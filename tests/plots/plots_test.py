@@ -11,6 +11,8 @@ MockDemSide        a run whose DEM side was mock_dem (no DEM snapshots): the fig
                    are made, the force chains are skipped with a note, exit 0.
 UntreatedSkipped   no untreated reference with --no-untreated, nor when the FDM side is swapped (--fdm-cmd, even
                    naming fdm_server itself); the plots are still made.
+ColumnComparison   scripts/plot_column_comparison on a short continuum-column run: a good PNG, exit 2 for a DIR
+                   without results.h5.
 MeasuredCsv        the CSV reader alone: header in any column order, comments, each kind of bad line.
 
 Arguments: --source-dir (repository) --bin-dir (build/bin) --work-dir (scratch), then unittest's.
@@ -247,6 +249,46 @@ class UntreatedSkipped(unittest.TestCase):
         self.assertTrue(os.path.isfile(os.path.join(out, "results.h5")))
         self.assertFalse(os.path.exists(os.path.join(out, "untreated")))
         self.assertFalse(os.path.exists(os.path.join(out, "plots")))
+
+
+class ColumnComparison(unittest.TestCase, PngChecks):
+    """scripts/plot_column_comparison on a continuum-column run (`fdm_server run` of
+    scenarios/stone_column_continuum.toml, shortened to 3 mm) drawn beside itself: the figure exists and is a
+    good PNG; a directory without results.h5 exits 2 naming the file."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.out = os.path.join(ARGS.work_dir, "continuum")
+        shutil.rmtree(cls.out, ignore_errors=True)
+        os.makedirs(ARGS.work_dir, exist_ok=True)
+        with open(repo_path("scenarios", "stone_column_continuum.toml"), encoding="utf-8") as f:
+            text = f.read()
+        text = text.replace("target_settlement = 0.03 ", "target_settlement = 0.003 ")
+        text = text.replace("snapshot_settlements = [0.005, 0.01, 0.02, 0.03]", "snapshot_settlements = [0.003]")
+        cls.scene = os.path.join(ARGS.work_dir, "continuum.toml")
+        with open(cls.scene, "w", encoding="utf-8") as f:
+            f.write(text)
+        cls.done = subprocess.run([os.path.join(ARGS.bin_dir, "fdm_server"), "run", cls.scene, "--out", cls.out,
+                                   "--quiet", "--time-step", "1e-5"], stdin=subprocess.DEVNULL, capture_output=True,
+                                  text=True, timeout=300)
+
+    def comparison(self, *args):
+        return subprocess.run(["/usr/bin/python3", repo_path("scripts", "plot_column_comparison"), *args],
+                              stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=300)
+
+    def test_figure_of_two_runs(self):
+        self.assertEqual(self.done.returncode, 0, self.done.stderr[-3000:])
+        figures = os.path.join(ARGS.work_dir, "comparison")
+        done = self.comparison(self.out, self.out, "--labels", "one", "two", "--out", figures)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assert_good_png(os.path.join(figures, "column_comparison.png"))
+
+    def test_bad_dir_exits_2(self):
+        empty = os.path.join(ARGS.work_dir, "empty_dir")
+        os.makedirs(empty, exist_ok=True)
+        done = self.comparison(self.out, empty)
+        self.assertEqual(done.returncode, 2, done.stderr)
+        self.assertIn(os.path.join(empty, "results.h5"), done.stderr)
 
 
 class MeasuredCsv(unittest.TestCase):
