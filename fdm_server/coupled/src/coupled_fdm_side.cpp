@@ -68,7 +68,7 @@ void CoupledFdmSide::set_up() {
   // excess pore pressure from its hydrostatic state and initial zone areas.
   cell_ = build_clay_unit_cell(scene_);
   recorder_ = std::make_unique<UnitCellRecorder>(scene_, cell_);
-  if (scene_.cell.has_column()) {
+  if (scene_.cell.has_column() && !scene_.column.is_continuum()) {
     interface_ = InterfaceMap(cell_.mesh, scene_.cell);
     bore_ = BoreSupport(interface_.load_nodes(), scene_.loading.release_cycles);
     seating_ = SeatingPlate(scene_.loading.seating_stress, scene_.grid.column_half_width * scene_.cell.thickness,
@@ -272,6 +272,8 @@ UnitCellSummary CoupledFdmSide::summarize(const std::string& completion) const {
   }
   s.receive_wait_time = cycle_traffic_.receive_seconds;
   s.start = start_;
+  // Hughes & Withers' sigma'_r0 and c_u at the depth the column bulged most (none measured: no outward bulge).
+  s.plausibility = column_plausibility(scene_, s.max_bulging > 0.0 ? s.depth_of_max_bulging : ColumnPlausibility::kNone);
   return s;
 }
 

@@ -8,6 +8,7 @@
 #include "demfdm/common/history_writer.hpp"
 #include "demfdm/common/scenario_table.hpp"
 #include "demfdm/fdm_config/unit_cell_scene.hpp"
+#include "demfdm/fdm_coupled/column_plausibility.hpp"
 
 namespace demfdm::fdm_coupled {
 
@@ -46,6 +47,9 @@ struct UnitCellSummary {
   double bytes_sent_per_cycle = 0, bytes_received_per_cycle = 0;
   double receive_wait_time = 0;  // s waiting for (and reading) the DEM side's frames during the cycles
   StartState start;              // the pair at the end of the start (start_state.hpp)
+  // The closed-form band for the stated column friction angle: summary.json's priebe_* and hughes_withers_*
+  // keys and results.h5 /results attributes, left out when the scene states no angle.
+  ColumnPlausibility plausibility;
 };
 
 // DIR/results.h5 (history flushed as the run goes, interface profiles at the snapshot settlements, scene
