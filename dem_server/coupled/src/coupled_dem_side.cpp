@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include <toml++/toml.h>
 
@@ -123,6 +124,7 @@ protocol::InterfaceAck CoupledDemSide::define_interface(const protocol::Interfac
   interface_->measure_loads();
   ack.has_initial_loads = true;
   interface_->segment_loads(ack.fx, ack.fy, ack.moment);
+  if (!resume_) measure_installation(d, ack.fx, ack.fy);
   ack.has_initial_stiffness = stiffness_;
   if (stiffness_) node_stiffness_with_floor(ack.node_stiffness);
   ack.particle_count = static_cast<std::uint32_t>(model_->balls().size());
@@ -334,6 +336,53 @@ void CoupledDemSide::finish(protocol::ShutdownReason) {
   write_dem_summary();
 }
 
+void CoupledDemSide::measure_installation(const protocol::InterfaceDefinition& d, const std::vector<double>& fx,
+                                          const std::vector<double>& fy) {
+  double side_force = 0.0, side_length = 0.0, plate_force = 0.0, plate_length = 0.0;
+  double x_min = 1e300, x_max = -1e300, y_min = 1e300, y_max = -1e300;
+  for (std::size_t j = 0; j < d.segment_count(); ++j) {
+    const auto a = d.segment_a[j], b = d.segment_b[j];
+    const double dx = d.node_x[b] - d.node_x[a], dy = d.node_y[b] - d.node_y[a];
+    const double length = std::hypot(dx, dy);
+    const auto kind = d.segment_boundary[j];
+    if (kind == protocol::BoundaryKind::kColumnSide) {
+      // The load the grains put on the side, along the segment's normal (the column on its left: the outward
+      // normal of the column is (dy, -dx) / length).
+      side_force += (fx[j] * dy - fy[j] * dx) / length;
+      side_length += length;
+    } else if (kind == protocol::BoundaryKind::kLoadingPlate) {
+      plate_force += fy[j];
+      plate_length += length;
+    }
+    for (const auto n : {a, b}) {
+      x_min = std::min(x_min, d.node_x[n]);
+      x_max = std::max(x_max, d.node_x[n]);
+      y_min = std::min(y_min, d.node_y[n]);
+      y_max = std::max(y_max, d.node_y[n]);
+    }
+  }
+  const double t = d.thickness;
+  double solid = 0.0;
+  const auto& balls = model_->balls();
+  for (std::size_t i = 0; i < balls.size(); ++i) solid += std::numbers::pi * balls.radius[i] * balls.radius[i];
+  const double bore = (x_max - x_min) * (y_max - y_min);
+  installation_.measured = true;
+  installation_.porosity = bore > 0.0 ? 1.0 - solid / bore : 0.0;
+  installation_.lateral_stress = side_length > 0.0 ? side_force / (side_length * t) : 0.0;
+  installation_.plate_stress = plate_length > 0.0 ? plate_force / (plate_length * t) : 0.0;
+  std::fprintf(stderr, "column installed: porosity %.4f, locked-in lateral stress %.3g kPa, on the plate %.3g kPa\n",
+               installation_.porosity, installation_.lateral_stress / 1e3, installation_.plate_stress / 1e3);
+  std::fflush(stderr);
+}
+
+std::string CoupledDemSide::installation_text() const {
+  if (!installation_.measured) return ",\n  \"installation\": null";
+  const char* method = scene_.column.method == dem::ColumnMethod::kRadiusExpansion ? "radius_expansion" : "deposition";
+  return fmt::format(",\n  \"installation\": {{\"method\": \"{}\", \"porosity\": {}, "
+                     "\"locked_in_lateral_stress_Pa\": {}, \"plate_stress_Pa\": {}}}",
+                     method, installation_.porosity, installation_.lateral_stress, installation_.plate_stress);
+}
+
 void CoupledDemSide::write_dem_summary() const {
   // The DEM side's own verdicts, beside the FDM side's summary.json (the orchestrator prints both).
   const auto path = std::filesystem::path(out_dir_) / "dem_summary.json";
@@ -345,11 +394,11 @@ void CoupledDemSide::write_dem_summary() const {
       "  \"max_inertial_number\": {},\n"
       "  \"cycle_of_max_inertial_number\": {},\n"
       "  \"quasi_static_limit\": {},\n"
-      "  \"quasi_static\": {}{}\n"
+      "  \"quasi_static\": {}{}{}\n"
       "}}\n",
       model_->balls().size(), mean_diameter_, max_inertial_number_, max_inertial_number_cycle_,
       dem::kQuasiStaticInertialNumber, max_inertial_number_ <= dem::kQuasiStaticInertialNumber ? "true" : "false",
-      traffic_text());
+      installation_text(), traffic_text());
 }
 
 // The channel's counts, once known: cycles and bytes of the whole run (a resumed run adds the launches before it,

@@ -60,12 +60,22 @@ class CoupledDemSide final : public protocol::DemSessionHandler {
   // velocity over the column's present height, against the plate pressure and the grains' mean size.
   void write_dem_summary() const;
   std::string traffic_text() const;
+  // The column as installed (issue 12 item 4), from the walls' loads as built: dem_summary.json "installation".
+  void measure_installation(const protocol::InterfaceDefinition& d, const std::vector<double>& fx,
+                            const std::vector<double>& fy);
+  std::string installation_text() const;
   void track_inertial_number(std::uint64_t cycle, const protocol::CycleVelocities& in, double plate_force_y);
   std::vector<std::uint32_t> plate_nodes_;
   double plate_width_ = 0.0, mean_diameter_ = 0.0;
   double inertial_number_ = 0.0, max_inertial_number_ = 0.0;
   double unbalanced_force_ratio_ = 0.0;  // as last measured (on history cycles: it costs a force pass)
   std::uint64_t max_inertial_number_cycle_ = 0;
+  struct Installation {
+    bool measured = false;              // a fresh build (a resumed run's column was built by the earlier launch)
+    double porosity = 0.0;              // 1 - grains' area / the bore's (b x column length)
+    double lateral_stress = 0.0;        // Pa: the grains' normal load on the column side over its area
+    double plate_stress = 0.0;          // Pa: their load on the plate over its area
+  } installation_;
   bool warned_rate_ = false;
   std::optional<protocol::ChannelTraffic> traffic_;
   std::uint64_t session_cycles_ = 0;
