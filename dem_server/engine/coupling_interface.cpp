@@ -70,6 +70,14 @@ CouplingInterface::CouplingInterface(Model& model, std::size_t existing_group,
   node_count_ = g.nodes.size();
 }
 
+void CouplingInterface::set_boundary_material(InterfaceBoundary kind, std::uint8_t material) {
+  WallSystem& w = model_.walls();
+  const WallGroup& g = w.groups[group_];
+  for (std::size_t k = 0; k < boundary_.size(); ++k) {
+    if (boundary_[k] == kind) w.material[g.segments[k]] = material;
+  }
+}
+
 void CouplingInterface::set_node_velocities(std::span<const double> vx, std::span<const double> vy) {
   if (vx.size() != node_count_ || vy.size() != node_count_) {
     throw std::invalid_argument(fmt::format("interface: {} / {} velocities for {} nodes", vx.size(), vy.size(),

@@ -600,8 +600,13 @@ double Model::unbalanced_force_ratio() {
   if (balls_.size() == 0) return 0.0;
   const double net_sum = forces_pending_ ? pending_net_force_sum() : reevaluated_net_force_sum();
   const ContactReport report = contacts();
+  // Summed in ascending order, not the contact list's: a list rebuilt at another cycle (a resumed run rebuilds
+  // at once) lists the same contacts in another order, and the diagnostic must not differ in its last bit.
+  std::vector<double> magnitude(report.size());
+  for (std::size_t c = 0; c < report.size(); ++c) magnitude[c] = std::hypot(report.normal_force[c], report.shear_force[c]);
+  std::sort(magnitude.begin(), magnitude.end());
   double contact_sum = 0.0;
-  for (std::size_t c = 0; c < report.size(); ++c) contact_sum += std::hypot(report.normal_force[c], report.shear_force[c]);
+  for (const double f : magnitude) contact_sum += f;
   if (report.size() == 0 || contact_sum == 0.0) return net_sum > 0.0 ? 1.0 : 0.0;
   return (net_sum / static_cast<double>(balls_.size())) / (contact_sum / static_cast<double>(report.size()));
 }

@@ -47,8 +47,15 @@ void CoupledDemSide::build_model_and_column(const protocol::InterfaceDefinition&
     // The interface's thickness is the contract: forces are over it.
     settings.thickness = d.thickness;
   }
+  // Two wall materials: the clay interface's ([dem.wall]) and a smooth one for the symmetry axis (a plane of
+  // symmetry carries no shear: with the interface's friction the axis held the column up and a chain of grains
+  // lined along it carried most of the plate's load), the plate (the rigid smooth footing of the FDM side's
+  // loading) and the base (smooth, as the clay's).
+  dem::WallMaterial smooth = scene_.common.wall;
+  smooth.friction = 0.0;
+  smooth.rolling_friction = 0.0;
   model_ = std::make_unique<dem::Model>(settings, std::vector<dem::BallMaterial>{scene_.common.ball},
-                                        std::vector<dem::WallMaterial>{scene_.common.wall});
+                                        std::vector<dem::WallMaterial>{scene_.common.wall, smooth});
   dem::InterfaceGeometry g;
   g.node_id = d.node_id;
   g.node_x = d.node_x;
@@ -57,6 +64,10 @@ void CoupledDemSide::build_model_and_column(const protocol::InterfaceDefinition&
   g.segment_b = d.segment_b;
   for (auto k : d.segment_boundary) g.segment_boundary.push_back(static_cast<dem::InterfaceBoundary>(k));
   interface_ = std::make_unique<dem::CouplingInterface>(*model_, g);
+  for (const auto kind : {dem::InterfaceBoundary::kSymmetryAxis, dem::InterfaceBoundary::kLoadingPlate,
+                          dem::InterfaceBoundary::kRigidBase}) {
+    interface_->set_boundary_material(kind, 1);
+  }
   random_ = std::make_unique<dem::RandomStream>(scene_.common.seed);
   const dem::BuiltColumn built = dem::build_column_in_interface(*model_, *interface_, g, scene_.column, *random_);
   // The column's size in grains, for the user (issue 12: at least 20 grains across the full column width 2 b):
@@ -203,6 +214,8 @@ void CoupledDemSide::resume_from_checkpoint(const protocol::InterfaceDefinition&
   if (in.read(reinterpret_cast<char*>(bytes), sizeof(bytes))) {
     earlier_bytes_sent_ = bytes[0];
     earlier_bytes_received_ = bytes[1];
+    double ratio = 0.0;
+    if (in.read(reinterpret_cast<char*>(&ratio), sizeof(ratio))) unbalanced_force_ratio_ = ratio;
   }
   std::vector<dem::InterfaceBoundary> kinds;
   for (auto k : d.segment_boundary) kinds.push_back(static_cast<dem::InterfaceBoundary>(k));
@@ -314,6 +327,9 @@ protocol::CheckpointAck CoupledDemSide::write_checkpoint(const protocol::Checkpo
       const protocol::ChannelTraffic t = channel_ ? channel_->traffic() : protocol::ChannelTraffic{};
       const std::uint64_t bytes[2] = {earlier_bytes_sent_ + t.bytes_sent, earlier_bytes_received_ + t.bytes_received};
       out.write(reinterpret_cast<const char*>(bytes), sizeof(bytes));
+      // The ratio as last measured: repeated until the next history cycle (a resumed run reports what this one
+      // would have).
+      out.write(reinterpret_cast<const char*>(&unbalanced_force_ratio_), sizeof(unbalanced_force_ratio_));
       if (!out) throw std::runtime_error("cannot write " + (dir / name).string());
     }
     std::filesystem::rename(dir / (name + ".tmp"), dir / name);

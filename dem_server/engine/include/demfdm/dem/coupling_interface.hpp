@@ -51,6 +51,10 @@ class CouplingInterface {
   // and the segment kinds saved by the caller. Throws std::invalid_argument if they do not fit the group.
   CouplingInterface(Model& model, std::size_t existing_group, std::vector<InterfaceBoundary> segment_boundary);
 
+  // Gives the segments of one boundary kind another wall material (an index into the model's wall materials):
+  // the coupled cell's symmetry axis, plate and base are smooth, its clay interface rough.
+  void set_boundary_material(InterfaceBoundary kind, std::uint8_t material);
+
   std::size_t node_count() const { return node_count_; }
   std::size_t segment_count() const { return boundary_.size(); }
   std::size_t wall_group() const { return group_; }
