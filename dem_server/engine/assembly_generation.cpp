@@ -178,12 +178,8 @@ std::vector<std::uint32_t> generate_by_radius_expansion(Model& model, const Radi
       const double thickness = model.settings().thickness;
       for (std::size_t i = 0; i < b.size(); ++i) {
         if (ids.empty() || b.id[i] < ids.front()) continue;
-        const double r = b.radius[i] * factor;
-        const double mass = model.ball_materials()[b.material[i]].density * std::numbers::pi * r * r * thickness;
-        b.radius[i] = r;
-        b.mass[i] = mass;
-        b.inv_mass[i] = 1.0 / mass;
-        b.inv_inertia[i] = 2.0 / (mass * r * r);
+        set_ball_radius(b, i, b.radius[i] * factor, model.ball_materials()[b.material[i]].density, thickness,
+                        model.settings().density_scaling);
       }
       model.invalidate_neighbours();
       current *= factor;

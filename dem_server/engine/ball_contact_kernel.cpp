@@ -23,7 +23,7 @@ struct BallContactKernel {
     const double* vy = balls.vy.data();
     const double* omega = balls.omega.data();
     const double* radius = balls.radius.data();
-    const double* inv_mass = balls.inv_mass.data();
+    const double* inv_mass = balls.inv_inertial_mass.data();  // the dashpots' m*: inertial (see below)
     const std::uint8_t* material = balls.material.data();
     double* fx = balls.fx.data();
     double* fy = balls.fy.data();
@@ -54,7 +54,9 @@ struct BallContactKernel {
       const double d = std::sqrt(d2);
       double inv_d, mstar = 0.0;
       if constexpr (F.viscous) {
-        // One division for both 1/d and m* = 1 / (1/m_i + 1/m_j): q = 1 / (d (1/m_i + 1/m_j)).
+        // One division for both 1/d and m* = 1 / (1/m_i + 1/m_j): q = 1 / (d (1/m_i + 1/m_j)). m is the inertial
+        // mass: a damping ratio is relative to the critical damping of the contact oscillation, which density
+        // scaling slows (c = 2 beta sqrt(k m*) keeps beta the ratio it is set to).
         const double inv_mass_sum = inv_mass[i] + inv_mass[j];
         const double q = 1.0 / (d * inv_mass_sum);
         inv_d = q * inv_mass_sum;

@@ -32,7 +32,8 @@ double critical_timestep(const BallState& balls, const NeighbourList& list, cons
       kt = pp.kn + pp.ks;
       ks = pp.ks;
     }
-    if (kt > 0.0) dt = std::min(dt, std::sqrt(balls.mass[i] / kt));
+    // The inertial mass and inertia (density scaling f: the step grows by sqrt(f)).
+    if (kt > 0.0) dt = std::min(dt, std::sqrt(1.0 / (balls.inv_inertial_mass[i] * kt)));
     if (rotation && ks > 0.0) {
       const double inertia = 1.0 / balls.inv_inertia[i];
       dt = std::min(dt, std::sqrt(inertia / (ks * balls.radius[i] * balls.radius[i])));

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -17,6 +16,14 @@
 
 namespace demfdm::dem {
 
+namespace {
+void check_density_scaling(double f) {
+  if (!(f >= 1.0) || !std::isfinite(f)) {
+    throw std::invalid_argument(fmt::format("density scaling {}: must be finite and >= 1", f));
+  }
+}
+}  // namespace
+
 Model::Model(ModelSettings settings, std::vector<BallMaterial> ball_materials,
              std::vector<WallMaterial> wall_materials)
     : settings_(settings), ball_materials_(std::move(ball_materials)), wall_materials_(std::move(wall_materials)) {
@@ -25,6 +32,7 @@ Model::Model(ModelSettings settings, std::vector<BallMaterial> ball_materials,
   if (ball_materials_.size() > 255 || wall_materials_.size() > 255) {
     throw std::invalid_argument("at most 255 ball materials and 255 wall materials");
   }
+  check_density_scaling(settings_.density_scaling);
   refresh_materials();
   finalise_topology(walls_);
 }
@@ -52,7 +60,8 @@ std::uint32_t Model::add_ball(double x, double y, double radius, std::uint8_t ma
     history_pending_ = true;
   }
   const std::uint32_t id = next_id_++;
-  append_ball(balls_, id, x, y, radius, ball_materials_[material].density, settings_.thickness, material);
+  append_ball(balls_, id, x, y, radius, ball_materials_[material].density, settings_.thickness,
+              settings_.density_scaling, material);
   needs_rebuild_ = true;
   reset_energy_reference();
   return id;
@@ -61,14 +70,20 @@ std::uint32_t Model::add_ball(double x, double y, double radius, std::uint8_t ma
 void Model::scale_radii(double factor) {
   if (!(factor > 0.0) || !std::isfinite(factor)) throw std::invalid_argument("scale_radii: factor must be > 0");
   for (std::size_t i = 0; i < balls_.size(); ++i) {
-    const double r = balls_.radius[i] * factor;
-    const double mass = ball_materials_[balls_.material[i]].density * std::numbers::pi * r * r * settings_.thickness;
-    balls_.radius[i] = r;
-    balls_.mass[i] = mass;
-    balls_.inv_mass[i] = 1.0 / mass;
-    balls_.inv_inertia[i] = 2.0 / (mass * r * r);
+    set_ball_radius(balls_, i, balls_.radius[i] * factor, ball_materials_[balls_.material[i]].density,
+                    settings_.thickness, settings_.density_scaling);
   }
   needs_rebuild_ = true;
+  reset_energy_reference();
+}
+
+void Model::set_density_scaling(double f) {
+  check_density_scaling(f);
+  settings_.density_scaling = f;
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    set_ball_radius(balls_, i, balls_.radius[i], ball_materials_[balls_.material[i]].density, settings_.thickness, f);
+  }
+  needs_rebuild_ = true;  // the critical step is estimated at the rebuild
   reset_energy_reference();
 }
 
@@ -293,8 +308,8 @@ Model::ForcePhase Model::contact_forces(double dt) {
 
 MotionResult Model::motion(double dt) {
   MotionResult motion;
-  integrate_motion(balls_, settings_.gravity_x, settings_.gravity_y, settings_.local_damping, dt,
-                   settings_.features.rotation, settings_.features.energy, list_, motion);
+  integrate_motion(balls_, settings_.gravity_x, settings_.gravity_y, settings_.density_scaling,
+                   settings_.local_damping, dt, settings_.features.rotation, settings_.features.energy, list_, motion);
   WallNodes& nd = walls_.nodes;
   bool walls_moving = false;
   for (std::size_t v = 0; v < nd.size(); ++v) {
@@ -455,10 +470,14 @@ std::uint64_t Model::settle(double ratio, std::uint64_t max_cycles, std::uint64_
   return done;
 }
 
+// The kinetic energy of the INERTIAL masses (f m, f I with density scaling f): the energy whose change the law of
+// motion equates with the work of the forces, so the budget (energy_budget.hpp) and the energy-growth check close
+// with it. With f > 1 the velocities are those of the scaled dynamics, so the true-mass value would be no more
+// physical and would not balance; with f = 1 the two are the same.
 double Model::kinetic_energy() const {
   double kinetic = 0.0;
   for (std::size_t i = 0; i < balls_.size(); ++i) {
-    kinetic += 0.5 * balls_.mass[i] * (balls_.vx[i] * balls_.vx[i] + balls_.vy[i] * balls_.vy[i]);
+    kinetic += 0.5 / balls_.inv_inertial_mass[i] * (balls_.vx[i] * balls_.vx[i] + balls_.vy[i] * balls_.vy[i]);
     if (settings_.features.rotation) kinetic += 0.5 / balls_.inv_inertia[i] * balls_.omega[i] * balls_.omega[i];
   }
   return kinetic;
@@ -517,7 +536,7 @@ ContactReport Model::contacts() const {
       const double nx = dx / d, ny = dy / d;
       double fn = normal_elastic_force(pp, overlap);
       if (settings_.features.viscous) {
-        const double mstar = 1.0 / (balls_.inv_mass[i] + balls_.inv_mass[j]);
+        const double mstar = 1.0 / (balls_.inv_inertial_mass[i] + balls_.inv_inertial_mass[j]);
         const double vn = (balls_.vx[j] - balls_.vx[i]) * nx + (balls_.vy[j] - balls_.vy[i]) * ny;
         fn -= normal_damping_coefficient(pp, mstar) * vn;
       }

@@ -16,7 +16,7 @@ namespace demfdm::dem {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "checkpoints are written little-endian");
-constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'K', 'P', 'T', '3'};
+constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'K', 'P', 'T', '4'};
 constexpr std::uint64_t kMaxArray = std::uint64_t{1} << 34;  // refuse absurd lengths from a corrupt file
 
 class Writer {
@@ -88,7 +88,7 @@ class Reader {
 template <typename IO, typename Settings>
 void settings_io(IO& io, Settings& s) {
   io.pod(s.gravity_x); io.pod(s.gravity_y); io.pod(s.thickness); io.pod(s.local_damping); io.pod(s.skin);
-  io.pod(s.timestep); io.pod(s.safety_factor); io.pod(s.force_timestep); io.pod(s.spatial_sort);
+  io.pod(s.timestep); io.pod(s.safety_factor); io.pod(s.density_scaling); io.pod(s.force_timestep); io.pod(s.spatial_sort);
   io.pod(s.features.rotation); io.pod(s.features.shear); io.pod(s.features.rolling); io.pod(s.features.viscous);
   io.pod(s.features.energy);
   io.pod(s.max_overlap_ratio); io.pod(s.stability_check_interval); io.pod(s.energy_growth_tolerance);
@@ -98,7 +98,7 @@ template <typename IO, typename Balls>
 void balls_io(IO& io, Balls& b) {
   io.vec(b.id);
   io.vec(b.x); io.vec(b.y); io.vec(b.vx); io.vec(b.vy); io.vec(b.omega);
-  io.vec(b.radius); io.vec(b.mass); io.vec(b.inv_mass); io.vec(b.inv_inertia);
+  io.vec(b.radius); io.vec(b.mass); io.vec(b.inv_inertial_mass); io.vec(b.inv_inertia);
   io.vec(b.fx); io.vec(b.fy); io.vec(b.moment); io.vec(b.material);
 }
 
@@ -217,7 +217,7 @@ Model Model::load(std::istream& in) {
   r.pod(m.forces_pending_);
   const std::size_t n = m.balls_.x.size();
   for (const auto* v : {&m.balls_.y, &m.balls_.vx, &m.balls_.vy, &m.balls_.omega, &m.balls_.radius, &m.balls_.mass,
-                        &m.balls_.inv_mass, &m.balls_.inv_inertia, &m.balls_.fx, &m.balls_.fy, &m.balls_.moment}) {
+                        &m.balls_.inv_inertial_mass, &m.balls_.inv_inertia, &m.balls_.fx, &m.balls_.fy, &m.balls_.moment}) {
     if (v->size() != n) throw std::runtime_error("checkpoint: inconsistent ball arrays");
   }
   if (m.balls_.id.size() != n || m.balls_.material.size() != n) throw std::runtime_error("checkpoint: inconsistent ball arrays");

@@ -11,8 +11,8 @@ namespace {
 inline double sign_of(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
 
 template <bool Rotation, bool Energy, bool Damping>
-void integrate(BallState& balls, double gx, double gy, double alpha, double dt, const NeighbourList& list,
-               MotionResult& result) {
+void integrate(BallState& balls, double gx, double gy, double density_scaling, double alpha, double dt,
+               const NeighbourList& list, MotionResult& result) {
   const std::size_t n = balls.size();
   double* x = balls.x.data();
   double* y = balls.y.data();
@@ -23,16 +23,18 @@ void integrate(BallState& balls, double gx, double gy, double alpha, double dt, 
   double* fy = balls.fy.data();
   double* moment = balls.moment.data();
   const double* mass = balls.mass.data();
-  const double* inv_mass = balls.inv_mass.data();
+  const double* inv_mass = balls.inv_inertial_mass.data();  // 1 / (f m): density scaling f
   const double* inv_inertia = balls.inv_inertia.data();
   const double* x0 = list.x_at_build.data();
   const double* y0 = list.y_at_build.data();
+  // The acceleration the true weight m g gives the inertial mass f m (g itself when f = 1: no extra cost).
+  const double body_ax = gx / density_scaling, body_ay = gy / density_scaling;
   double worst = 0.0, check = 0.0, damping = 0.0, body = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double vx0 = vx[i], vy0 = vy[i];
     double vx1, vy1, m = 0.0, damp_x = 0.0, damp_y = 0.0;
     if constexpr (Damping || Energy) {
-      m = mass[i];
+      m = mass[i];  // the true mass: the weight, and the work gravity does
       const double force_x = fx[i] + m * gx, force_y = fy[i] + m * gy;
       if constexpr (Damping) {
         damp_x = -alpha * std::fabs(force_x) * sign_of(vx0);
@@ -41,9 +43,9 @@ void integrate(BallState& balls, double gx, double gy, double alpha, double dt, 
       vx1 = vx0 + (force_x + damp_x) * inv_mass[i] * dt;
       vy1 = vy0 + (force_y + damp_y) * inv_mass[i] * dt;
     } else {
-      // Undamped: a = F / m + g, without reading the mass array (less memory traffic on large models).
-      vx1 = vx0 + (fx[i] * inv_mass[i] + gx) * dt;
-      vy1 = vy0 + (fy[i] * inv_mass[i] + gy) * dt;
+      // Undamped: a = F / (f m) + g / f, without reading the mass array (less memory traffic on large models).
+      vx1 = vx0 + (fx[i] * inv_mass[i] + body_ax) * dt;
+      vy1 = vy0 + (fy[i] * inv_mass[i] + body_ay) * dt;
     }
     if constexpr (Energy) {
       const double mean_x = 0.5 * (vx0 + vx1), mean_y = 0.5 * (vy0 + vy1);
@@ -80,15 +82,16 @@ void integrate(BallState& balls, double gx, double gy, double alpha, double dt, 
 
 }  // namespace
 
-void integrate_motion(BallState& balls, double gravity_x, double gravity_y, double alpha, double dt,
-                      bool rotation, bool track_energy, const NeighbourList& list, MotionResult& result) {
-  using Integrator = void (*)(BallState&, double, double, double, double, const NeighbourList&, MotionResult&);
+void integrate_motion(BallState& balls, double gravity_x, double gravity_y, double density_scaling, double alpha,
+                      double dt, bool rotation, bool track_energy, const NeighbourList& list, MotionResult& result) {
+  using Integrator =
+      void (*)(BallState&, double, double, double, double, double, const NeighbourList&, MotionResult&);
   static constexpr Integrator kIntegrators[8] = {
       &integrate<false, false, false>, &integrate<true, false, false>, &integrate<false, true, false>,
       &integrate<true, true, false>,   &integrate<false, false, true>, &integrate<true, false, true>,
       &integrate<false, true, true>,   &integrate<true, true, true>};
   const int bits = (rotation ? 1 : 0) | (track_energy ? 2 : 0) | (alpha != 0.0 ? 4 : 0);
-  kIntegrators[bits](balls, gravity_x, gravity_y, alpha, dt, list, result);
+  kIntegrators[bits](balls, gravity_x, gravity_y, density_scaling, alpha, dt, list, result);
 }
 
 }  // namespace demfdm::dem

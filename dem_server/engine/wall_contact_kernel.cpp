@@ -151,8 +151,10 @@ struct WallContactKernel {
       const double dvx = balls.vx[b] - wvx, dvy = balls.vy[b] - wvy;
       const double fn_elastic = normal_elastic_force(pp, overlap);
       double fn = fn_elastic;
-      const double mstar = balls.mass[b];  // the wall is rigid: m* = m_ball
+      // The wall is rigid: m* = the ball's inertial mass (as for ball pairs: density scaling keeps the damping ratio).
+      double mstar = 0.0;
       if constexpr (F.viscous) {
+        mstar = 1.0 / balls.inv_inertial_mass[b];
         const double vn = dvx * nx + dvy * ny;
         const double cn = normal_damping_coefficient(pp, mstar);
         fn -= cn * vn;

@@ -288,8 +288,11 @@ def _loading_rate_line(out_dir):
     parts = []
     i_max, limit = _number(dem, "max_inertial_number"), _number(dem, "quasi_static_limit")
     if i_max is not None and limit is not None:
-        verdict = "quasi-static" if i_max <= limit else "NOT quasi-static: lower loading.footing_velocity"
-        parts.append(f"column inertial number up to {i_max:.2g} (limit {limit:.0e}: {verdict})")
+        verdict = ("quasi-static" if i_max <= limit
+                   else "NOT quasi-static: lower loading.footing_velocity or dem.density_scaling")
+        scaling = _number(dem, "density_scaling")
+        scaled = f", density scaling {scaling:g}" if scaling is not None and scaling != 1.0 else ""
+        parts.append(f"column inertial number up to {i_max:.2g}{scaled} (limit {limit:.0e}: {verdict})")
     mean_ratio = _number(fdm, "max_mean_unbalanced_force_ratio_loading")
     if mean_ratio is not None:
         parts.append(f"clay mean unbalanced force ratio up to {mean_ratio:.2g} while loading")

@@ -131,9 +131,11 @@ std::string budget_packing(std::size_t& lid) {
   return file.str();
 }
 
-BudgetOutcome budget_run(const std::string& checkpoint, std::size_t lid, double safety_factor) {
+BudgetOutcome budget_run(const std::string& checkpoint, std::size_t lid, double safety_factor,
+                         double density_scaling = 1.0) {
   std::stringstream file(checkpoint);
   Model m = Model::load(file);
+  m.set_density_scaling(density_scaling);
   m.settings().safety_factor = safety_factor;
   m.settings().local_damping = 0.3;
   BallMaterial& ball = m.ball_materials()[0];
@@ -180,6 +182,23 @@ TEST(AssemblyInvariants, EnergyBudgetCloses) {
   EXPECT_GT(d.viscous, 0.0);
   EXPECT_GT(d.local_damping, 0.0);
   EXPECT_LT(std::fabs(a.residual) / a.scale, 5e-4);
+  EXPECT_LT(std::fabs(b.residual), 0.7 * std::fabs(a.residual));
+}
+
+// Under density scaling f the budget closes with the inertial masses' kinetic energy (Model::kinetic_energy) and
+// the true weight's work: the same packing and lid with f = 100. The step is 10 x longer and the lid moves 10 x
+// farther per cycle, so the first-order closure error is larger than at f = 1 (measured 9e-4 against 1.2e-4),
+// and it halves with the step as there.
+TEST(AssemblyInvariants, EnergyBudgetClosesWithDensityScaling) {
+  std::size_t lid = 0;
+  const std::string checkpoint = budget_packing(lid);
+  const BudgetOutcome a = budget_run(checkpoint, lid, 0.8, 100.0);
+  const BudgetOutcome b = budget_run(checkpoint, lid, 0.4, 100.0);
+  std::printf("energy budget, density scaling 100: wall work %.4g J, body work %.4g J, relative residual %.3g at "
+              "dt, %.3g at dt/2\n", a.delta.wall_work, a.delta.body_work, a.residual / a.scale, b.residual / b.scale);
+  EXPECT_GT(a.delta.wall_work, 0.0);
+  EXPECT_GT(a.delta.local_damping, 0.0);
+  EXPECT_LT(std::fabs(a.residual) / a.scale, 2e-3);
   EXPECT_LT(std::fabs(b.residual), 0.7 * std::fabs(a.residual));
 }
 
@@ -330,11 +349,12 @@ TEST(AssemblyInvariants, CorruptCheckpointIsRejected) {
   const std::string text = file.str();
   std::stringstream truncated(text.substr(0, text.size() / 2));
   EXPECT_THROW(Model::load(truncated), std::runtime_error);
-  // A corrupt array length (the ball material count, right after the magic and the settings fields) is refused
+  // A corrupt array length (the ball material count, right after the magic and the settings fields: 8 doubles up
+  // to density_scaling, 7 flags, 2 doubles, the check interval) is refused
   // before allocating, not with std::bad_alloc.
   std::string corrupt = text;
   const std::uint64_t huge = std::uint64_t{1} << 40;
-  const std::size_t settings_bytes = 7 * sizeof(double) + 7 * sizeof(bool) + 2 * sizeof(double) + sizeof(std::uint32_t);
+  const std::size_t settings_bytes = 8 * sizeof(double) + 7 * sizeof(bool) + 2 * sizeof(double) + sizeof(std::uint32_t);
   std::memcpy(corrupt.data() + 8 + settings_bytes, &huge, sizeof huge);
   std::stringstream bad_length(corrupt);
   try {

@@ -177,6 +177,18 @@ TEST(ScenarioReader, KeysOfTheOtherSceneKindAreRefusedWithTheReason) {
                {"'dem.column.method'", "coupled scenes only"});
 }
 
+// dem.density_scaling: read by both kinds (default 1), refused outside [1, 1e4] naming the key and the range.
+TEST(ScenarioReader, DensityScalingIsReadAndBounded) {
+  EXPECT_EQ(read_coupled_dem_scene(scenario(coupled(kDem))).common.settings.density_scaling, 1.0);
+  const std::string scaled = replace(kDem, "seed = 3", "seed = 3\ndensity_scaling = 64.0");
+  EXPECT_EQ(read_coupled_dem_scene(scenario(coupled(scaled))).common.settings.density_scaling, 64.0);
+  EXPECT_EQ(read_standalone_scene(scenario(standalone_box(scaled))).common.settings.density_scaling, 64.0);
+  for (const char* bad : {"0.5", "2.0e4"}) {
+    const std::string text = replace(kDem, "seed = 3", std::string("seed = 3\ndensity_scaling = ") + bad);
+    expect_names(coupled_error(coupled(text)), {"'dem.density_scaling'", "1", "10000"});
+  }
+}
+
 // Every key of an owned table is validated (an unknown one refused with a did-you-mean); keys of the tables the
 // DEM side does not own are not its to refuse.
 TEST(ScenarioReader, CoupledSceneIsValidatedInTheOwnedTablesOnly) {

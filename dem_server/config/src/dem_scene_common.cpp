@@ -48,6 +48,9 @@ DemSceneCommon read_dem_common(const ScenarioTable& dem, SceneKind kind) {
     throw dem.error("safety_factor", fmt::format("= {} steps beyond the critical time step; allowed 0 < value <= 1, "
                                                  "or up to 10 with 'dem.force_timestep' = true", s.safety_factor));
   }
+  // Density scaling (model_settings.hpp): inertia the quasi-static scene does not need. 1e4 bounds the step's
+  // growth to 100 x, beyond which no slowly loaded assembly stays quasi-static at a useful rate.
+  s.density_scaling = dem.real("density_scaling", 1.0, RealRange::closed(1.0, 1.0e4));
   s.max_overlap_ratio = dem.real("max_overlap_ratio", 0.1, RealRange::open_closed(0.0, 1.0));
   s.skin = dem.real("skin", 0.0, kNonNegative);
   s.features.rotation = dem.boolean("rotation", true);

@@ -284,7 +284,11 @@ void CoupledDemSide::track_inertial_number(std::uint64_t cycle, const protocol::
   vy /= static_cast<double>(plate_nodes_.size());
   const double pressure = std::abs(plate_force_y) / (plate_width_ * model_->settings().thickness);
   if (!(height > 0.0) || pressure < dem::kSeatingPressure) return;
-  inertial_number_ = dem::inertial_number(vy / height, mean_diameter_, scene_.common.ball.density, pressure);
+  // With the grains' INERTIAL density f rho_s (density scaling f): the check asks whether the simulated dynamics
+  // are negligible, and they are those of the scaled inertia (I grows by sqrt(f)); the true-density value, I /
+  // sqrt(f), goes beside it in dem_summary.json.
+  const double inertial_density = model_->settings().density_scaling * scene_.common.ball.density;
+  inertial_number_ = dem::inertial_number(vy / height, mean_diameter_, inertial_density, pressure);
   if (inertial_number_ > max_inertial_number_) {
     max_inertial_number_ = inertial_number_;
     max_inertial_number_cycle_ = cycle;
@@ -292,9 +296,11 @@ void CoupledDemSide::track_inertial_number(std::uint64_t cycle, const protocol::
   if (!warned_rate_ && inertial_number_ > dem::kQuasiStaticInertialNumber) {
     warned_rate_ = true;
     std::fprintf(stderr,
-                 "warning: cycle %llu: the column's inertial number I = %.3g exceeds %.0e: the loading is not "
-                 "quasi-static (lower loading.footing_velocity)\n",
-                 static_cast<unsigned long long>(cycle), inertial_number_, dem::kQuasiStaticInertialNumber);
+                 "warning: cycle %llu: the column's inertial number I = %.3g (with the inertial density, "
+                 "dem.density_scaling = %g) exceeds %.0e: the loading is not quasi-static (lower "
+                 "loading.footing_velocity or dem.density_scaling)\n",
+                 static_cast<unsigned long long>(cycle), inertial_number_, model_->settings().density_scaling,
+                 dem::kQuasiStaticInertialNumber);
   }
 }
 
@@ -337,17 +343,22 @@ void CoupledDemSide::finish(protocol::ShutdownReason) {
 void CoupledDemSide::write_dem_summary() const {
   // The DEM side's own verdicts, beside the FDM side's summary.json (the orchestrator prints both).
   const auto path = std::filesystem::path(out_dir_) / "dem_summary.json";
+  // max_inertial_number is the inertial density's (track_inertial_number), the one the quasi-static verdict uses.
+  const double f = model_->settings().density_scaling;
   std::ofstream out(path);
   out << fmt::format(
       "{{\n"
       "  \"particles\": {},\n"
       "  \"mean_grain_diameter_m\": {},\n"
+      "  \"density_scaling\": {},\n"
       "  \"max_inertial_number\": {},\n"
+      "  \"max_inertial_number_true_density\": {},\n"
       "  \"cycle_of_max_inertial_number\": {},\n"
       "  \"quasi_static_limit\": {},\n"
       "  \"quasi_static\": {}{}\n"
       "}}\n",
-      model_->balls().size(), mean_diameter_, max_inertial_number_, max_inertial_number_cycle_,
+      model_->balls().size(), mean_diameter_, f, max_inertial_number_, max_inertial_number_ / std::sqrt(f),
+      max_inertial_number_cycle_,
       dem::kQuasiStaticInertialNumber, max_inertial_number_ <= dem::kQuasiStaticInertialNumber ? "true" : "false",
       traffic_text());
 }

@@ -14,7 +14,8 @@ namespace demfdm::dem_config {
 //
 //   [dem]                 seed, gravity = [gx, gy], thickness (standalone only: a coupled run's is
 //                         cell.thickness, which the interface carries), local_damping, timestep (0: automatic),
-//                         safety_factor, force_timestep, max_overlap_ratio, rotation, rolling_resistance,
+//                         safety_factor, force_timestep, density_scaling (1-1e4: inertial mass x f,
+//                         weight unchanged; quasi-static scenes only), max_overlap_ratio, rotation, rolling_resistance,
 //                         viscous_damping, energy_tracking, skin (0: automatic)
 //   [dem.ball]            density, kn, ks, friction, damping_ratio_normal, damping_ratio_shear,
 //                         damping_rate_normal, rolling_friction

@@ -41,6 +41,10 @@ class Model {
   void remove_wall(std::size_t group);
   // Multiplies every radius by `factor`, updating masses and inertias (radius expansion).
   void scale_radii(double factor);
+  // Sets the density scaling f (model_settings.hpp) of every ball present and to come, e.g. a sample generated and
+  // consolidated with its true inertia, then loaded slowly with f. Velocities are kept (so the momentum changes
+  // by f: call it at rest); the critical step is re-estimated.
+  void set_density_scaling(double f);
   // Keeps the balls whose keep[index] is non-zero; contact histories of the survivors are kept.
   void remove_balls(const std::vector<char>& keep);
 

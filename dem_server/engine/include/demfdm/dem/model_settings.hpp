@@ -12,6 +12,13 @@ struct ModelSettings {
   double skin = 0.0;                        // neighbour-list skin (m); 0: 0.2 x mean radius at the first build
   double timestep = 0.0;                    // fixed step (s); 0: automatic, safety_factor x critical
   double safety_factor = 0.8;
+  // Density scaling of quasi-static DEM practice (PFC: "density scaling"; Thornton 2000, Geotechnique 50: 43-53;
+  // O'Sullivan 2011, Particulate Discrete Element Modelling, sec. 3.7): the grains' inertial mass and rotational
+  // inertia are f times the true ones, so the critical step grows by sqrt(f), while gravity acts on the true mass
+  // (the weight is unchanged) and the contact laws are unchanged. It preserves static and slowly loaded states
+  // (inertial number with the scaled density below ~1e-3), NOT dynamics: a ball in free fall accelerates at g / f.
+  // The ball arrays carry f from the moment a ball is added: set it before the first ball, not after.
+  double density_scaling = 1.0;             // f >= 1 (1: off)
   bool force_timestep = false;              // accept a fixed step above the critical one
   bool spatial_sort = true;                 // reorder balls by cell at each rebuild (memory locality)
   ContactFeatures features;

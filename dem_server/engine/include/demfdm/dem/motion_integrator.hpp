@@ -14,10 +14,12 @@ struct MotionResult {
 
 // Central-difference law of motion (PFC): per degree of freedom F = F_contact + m g,
 // F_d = -alpha |F| sign(v) (local non-viscous damping, v = v(t - dt/2)),
-// v(t + dt/2) = v(t - dt/2) + (F + F_d) / m dt, x(t + dt) = x(t) + v(t + dt/2) dt.
-// Clears the force sums for the next cycle. Work terms use the mean of old and new velocity, which makes the
-// kinetic-energy change equal to the work exactly.
-void integrate_motion(BallState& balls, double gravity_x, double gravity_y, double alpha, double dt,
-                      bool rotation, bool track_energy, const NeighbourList& list, MotionResult& result);
+// v(t + dt/2) = v(t - dt/2) + (F + F_d) / (f m) dt, x(t + dt) = x(t) + v(t + dt/2) dt,
+// with m the true mass (the weight m g) and f m the inertial mass of density scaling f (balls.inv_inertial_mass
+// carries it; `density_scaling` is the same f, for the weight's acceleration g / f). Clears the force sums for the
+// next cycle. Work terms use the mean of old and new velocity, which makes the change of the inertial kinetic
+// energy equal to the work exactly.
+void integrate_motion(BallState& balls, double gravity_x, double gravity_y, double density_scaling, double alpha,
+                      double dt, bool rotation, bool track_energy, const NeighbourList& list, MotionResult& result);
 
 }  // namespace demfdm::dem
