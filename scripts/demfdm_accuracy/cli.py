@@ -19,7 +19,7 @@ cases (--case NAME or a group: {', '.join(GROUPS)}):
   runs only the named knobs of that case. Knobs: FDM cases zone_scale; DEM impacts steps_per_contact (the
   table's knob is its inverse, dt_over_contact_time); continuum_column zone_scale, coupling.time_step_safety; unit_cell
   particle_scale, zone_scale, coupling.time_step_safety, damping ("clay/dem"), loading.footing_velocity,
-  coupling.position_interval, coupling.mode, dem.seed.
+  coupling.position_interval, coupling.mode, dem.seed; and, outside the default ladders, dem.density_scaling.
 
 writes DIR/accuracy.csv (case, knob, value, wall_time_s, cpu_time_s, error, error_definition, reference, status, pareto,
 note), DIR/accuracy.md (the same as a markdown table), DIR/accuracy.png (wall time against error, log-log,
@@ -150,7 +150,7 @@ def main(argv, repo_root):
         elif case == "unit_cell":
             default = unit_cell_case.QUICK_LADDERS if args.quick else unit_cell_case.FULL_LADDERS
             if given:
-                rules = {k: rule for k, _, rule in unit_cell_case.FULL_LADDERS}
+                rules = {k: rule for k, _, rule in unit_cell_case.FULL_LADDERS} | unit_cell_case.EXTRA_KNOB_RULES
                 unknown = set(given) - set(rules)
                 if unknown:
                     p.error(f"--values unit_cell: unknown knob(s) {', '.join(sorted(unknown))}")

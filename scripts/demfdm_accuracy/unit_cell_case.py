@@ -49,6 +49,9 @@ FULL_LADDERS = [
     ("coupling.mode", ["serial", "concurrent"], "serial"),
     ("dem.seed", [1, 2, 3], 1),
 ]
+# Knobs --values may name that the default ladders leave out, with the value each is measured against:
+# dem.density_scaling, the DEM's inertial mass x f (docs/run_time_against_error.md, "Density scaling").
+EXTRA_KNOB_RULES = {"dem.density_scaling": "min"}
 QUICK_LADDERS = [
     ("particle_scale", [1.0, 1.25], "min"),
     ("zone_scale", [1.0, 2.0], "max"),
