@@ -16,6 +16,7 @@ namespace demfdm::dem {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "checkpoints are written little-endian");
+// Format 4: ModelSettings.density_scaling. scripts/demfdm_orchestrator/resume_check.py checks these bytes too.
 constexpr char kMagic[8] = {'D', 'E', 'M', 'C', 'K', 'P', 'T', '4'};
 constexpr std::uint64_t kMaxArray = std::uint64_t{1} << 34;  // refuse absurd lengths from a corrupt file
 

@@ -18,7 +18,7 @@ CHECKPOINT_INDEX = "checkpoint.toml"
 # The first bytes of each side's checkpoint file: fdm::write_checkpoint's magic; on the DEM side the wall
 # group (8 bytes) and then dem::Model::save's magic.
 FDM_MAGIC = (0, b"demfdm-fdm-ckpt\0")
-DEM_MAGIC = (8, b"DEMCKPT3")
+DEM_MAGIC = (8, b"DEMCKPT4")  # format 4: ModelSettings.density_scaling
 
 
 def fnv1a_64_hex(data):
