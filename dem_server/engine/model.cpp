@@ -17,6 +17,21 @@
 
 namespace demfdm::dem {
 
+namespace {
+
+// The motion-frequency detector (motion_frequency.hpp). It samples the velocities of the last cycles before each
+// periodic check: 10 increments give the lag-one correlation of a velocity that flips every cycle without
+// touching the other 90 % of cycles (cost: docs/stability.md).
+constexpr std::uint64_t kMotionFrequencyWindow = 10;
+// (omega dt)^2 = 2: the velocity's lag-one correlation is negative, a period of fewer than four steps, while the
+// central-difference stability limit is (omega dt)^2 = 4. Stable runs stay below about s^2 at s times the
+// critical-step estimate (below 1 up to the estimate); a step beyond critical shows 2 ... 4 (docs/stability.md).
+constexpr double kMotionFrequencyLimit = 2.0;
+// Balls with less than a tenth of the mean kinetic energy over the window are not judged.
+constexpr double kMotionFrequencyEnergyShare = 0.1;
+
+}  // namespace
+
 Model::Model(ModelSettings settings, std::vector<BallMaterial> ball_materials,
              std::vector<WallMaterial> wall_materials)
     : settings_(settings), ball_materials_(std::move(ball_materials)), wall_materials_(std::move(wall_materials)) {
@@ -54,7 +69,7 @@ std::uint32_t Model::add_ball(double x, double y, double radius, std::uint8_t ma
   const std::uint32_t id = next_id_++;
   append_ball(balls_, id, x, y, radius, ball_materials_[material].density, settings_.thickness, material);
   needs_rebuild_ = true;
-  reset_energy_reference();
+  reset_stability_references();
   return id;
 }
 
@@ -69,7 +84,7 @@ void Model::scale_radii(double factor) {
     balls_.inv_inertia[i] = 2.0 / (mass * r * r);
   }
   needs_rebuild_ = true;
-  reset_energy_reference();
+  reset_stability_references();
 }
 
 void Model::remove_balls(const std::vector<char>& keep) {
@@ -96,7 +111,7 @@ void Model::remove_balls(const std::vector<char>& keep) {
   }
   wall_contacts_.keep_entries(contact_kept);
   needs_rebuild_ = true;
-  reset_energy_reference();
+  reset_stability_references();
 }
 
 std::size_t Model::add_wall(const std::string& name, const std::vector<double>& node_x,
@@ -114,7 +129,7 @@ std::size_t Model::add_wall(const std::string& name, const std::vector<double>& 
   }
   const std::size_t g = add_wall_group(walls_, name, node_x, node_y, segments, material);
   needs_rebuild_ = true;
-  reset_energy_reference();
+  reset_stability_references();
   return g;
 }
 
@@ -140,7 +155,7 @@ void Model::remove_wall(std::size_t group) {
   wall_contacts_.keep_entries(contact_kept);
   remove_wall_group(walls_, group);
   needs_rebuild_ = true;
-  reset_energy_reference();
+  reset_stability_references();
 }
 
 std::size_t Model::index_of(std::uint32_t id) const {
@@ -179,6 +194,7 @@ void Model::rebuild() {
     std::vector<std::uint32_t> new_index(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
     permute_balls(balls_, order);
+    permute_motion_frequency(motion_frequency_, order);
     // Wall contacts keep their order by ball.
     for (auto& b : wall_contacts_.ball) b = new_index[b];
     std::vector<std::size_t> idx(wall_contacts_.size());
@@ -315,6 +331,7 @@ MotionResult Model::motion(double dt) {
   if (2.0 * ball_move > skin || ball_move + node_move > skin) needs_rebuild_ = true;
   ++cycle_;
   time_ += dt;
+  sample_motion_frequency_if_due();
   if (settings_.features.energy) {
     budget_.local_damping += motion.local_damping_dissipation;
     budget_.body_work += motion.body_work;
@@ -358,10 +375,36 @@ void Model::check_overlaps(const ForcePhase& f) const {
                          settings_.max_overlap_ratio, "contact with " + what);
 }
 
-void Model::check_energy_if_due() {
+void Model::check_stability_if_due() {
   if (settings_.stability_check_interval > 0 && cycle_ % settings_.stability_check_interval == 0) {
+    check_motion_frequency();
     check_energy_growth();
   }
+}
+
+void Model::sample_motion_frequency_if_due() {
+  // The samples are the velocities after the cycles interval - window ... interval (window + 1 samples).
+  const std::uint64_t interval = settings_.stability_check_interval;
+  if (interval < kMotionFrequencyWindow + 1) return;
+  const std::uint64_t phase = cycle_ % interval;
+  if (phase == 0 || phase >= interval - kMotionFrequencyWindow) {
+    sample_motion_frequency(balls_, settings_.features.rotation, motion_frequency_);
+  }
+}
+
+void Model::check_motion_frequency() {
+  // A window broken by a change of the assembly (or a checkpoint load) is incomplete: no verdict.
+  const bool complete = motion_frequency_.samples == kMotionFrequencyWindow + 1;
+  const MotionFrequencyPeak peak = complete ? highest_motion_frequency(motion_frequency_, kMotionFrequencyEnergyShare)
+                                            : MotionFrequencyPeak{};
+  motion_frequency_.clear();
+  if (peak.ball == static_cast<std::size_t>(-1) || !(peak.omega_dt_squared > kMotionFrequencyLimit)) return;
+  throw InstabilityError(
+      cycle_, "ball", balls_.id[peak.ball], "(omega dt)^2 of its motion", peak.omega_dt_squared,
+      kMotionFrequencyLimit,
+      fmt::format("over cycles {}-{} its velocity reverses from cycle to cycle: a period of under 4 steps; "
+                  "central differences are stable for omega dt < 2",
+                  cycle_ - kMotionFrequencyWindow, cycle_));
 }
 
 double Model::cycle(double requested_dt) {
@@ -378,7 +421,7 @@ double Model::cycle(double requested_dt) {
   report_.timestep = dt;
   check_motion(moved);
   check_overlaps(forces);
-  check_energy_if_due();
+  check_stability_if_due();
   return dt;
 }
 
@@ -407,7 +450,7 @@ double Model::cycle_forces_last(double requested_dt) {
   account_forces(forces);
   report_.timestep = dt;
   check_overlaps(forces);
-  check_energy_if_due();
+  check_stability_if_due();
   return dt;
 }
 

@@ -18,6 +18,7 @@ MUST_NEVER = (FAILED, SILENT_NAN, CRASH, HANG)
 # Kinds of detector diagnostics, matched in order on the diagnostic text (core/.../instability_error.hpp
 # and the detectors in dem_server/engine/model.cpp and fdm_server/engine/src/solver.cpp).
 DETECTOR_KINDS = (
+    ("(omega dt)^2 of its motion", "motion frequency"),
     ("(inverted)", "inverted zone"),
     ("overlap ratio", "overlap"),
     ("energy", "energy growth"),

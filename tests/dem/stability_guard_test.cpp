@@ -1,5 +1,5 @@
 // The engine refuses a fixed step above the critical one, and detects instability (overlap, non-finite state,
-// energy growth) with a diagnostic naming the cycle, the entity and the quantity.
+// energy growth, motion frequency) with a diagnostic naming the cycle, the entity and the quantity.
 #include <cmath>
 #include <limits>
 #include <string>
@@ -8,6 +8,7 @@
 
 #include "demfdm/dem/instability_error.hpp"
 #include "demfdm/dem/model.hpp"
+#include "demfdm/dem/random_stream.hpp"
 #include "test_assemblies.hpp"
 
 namespace demfdm::dem {
@@ -64,6 +65,58 @@ TEST(StabilityGuard, ForcedLargeStepIsDetectedAsInstability) {
     EXPECT_FALSE(e.entity().empty());
     EXPECT_GT(e.value(), e.limit());
     EXPECT_LT(e.cycle(), 20000u);
+  }
+}
+
+// A triangular lattice of 33 balls pressed into a box (every contact persists under small motion) with PFC's
+// local damping 0.7, set moving by a small random velocity, stepped at `factor` x the critical-step estimate.
+Model lattice_at(double factor) {
+  ModelSettings s;
+  s.force_timestep = true;
+  Model m(s, {testing::gravel(0.5)}, {testing::steel(0.3)});
+  testing::add_pressed_lattice(m, 6, 6, 0.005, 0.005);
+  RandomStream random(3);
+  for (std::size_t i = 0; i < m.balls().size(); ++i) {
+    m.balls().vx[i] = random.uniform(-1e-4, 1e-4);
+    m.balls().vy[i] = random.uniform(-1e-4, 1e-4);
+  }
+  m.settings().timestep = factor * m.critical_timestep();
+  return m;
+}
+
+TEST(StabilityGuard, StepBeyondCriticalIsStoppedByTheMotionFrequency) {
+  // At twice the estimate (the coupled cell's time_step_safety 4) the lattice's highest mode is beyond the
+  // central-difference limit: its velocities flip every cycle with overlaps still far below the overlap limit,
+  // and the first check (cycle 100) finds a ball whose motion has (omega dt)^2 above 2.
+  Model m = lattice_at(2.0);
+  try {
+    m.run(3000);
+    FAIL() << "a lattice at twice the critical step went on";
+  } catch (const InstabilityError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.cycle(), 100u) << what;
+    EXPECT_EQ(e.quantity(), "(omega dt)^2 of its motion") << what;
+    EXPECT_EQ(e.entity_kind(), "ball");
+    ASSERT_TRUE(e.entity_index().has_value());
+    EXPECT_NE(m.index_of(static_cast<std::uint32_t>(*e.entity_index())), Model::npos);
+    EXPECT_DOUBLE_EQ(e.limit(), 2.0);
+    EXPECT_GT(e.value(), 2.0);
+    EXPECT_LE(e.value(), 4.0);  // the measure's bound: a velocity reversing every cycle
+    EXPECT_EQ(what.rfind("instability at cycle 100: ball " + std::to_string(*e.entity_index()) +
+                             " (omega dt)^2 of its motion ",
+                         0),
+              0u)
+        << what;
+    EXPECT_NE(what.find("over cycles 90-100"), std::string::npos) << what;
+    EXPECT_LT(m.last_cycle().max_overlap_ratio, 0.05);  // no other detector was near firing
+  }
+}
+
+TEST(StabilityGuard, StepAtOrBelowTheCriticalEstimateDoesNotTrip) {
+  for (double factor : {0.8, 1.0}) {
+    Model m = lattice_at(factor);
+    EXPECT_NO_THROW(m.run(3000)) << factor << " x the critical estimate";
+    EXPECT_EQ(m.cycle_count(), 3000u);
   }
 }
 

@@ -122,7 +122,9 @@ class Classifier(unittest.TestCase):
         for text, expected in (("ball 7 overlap ratio 0.2 > 0.1", "overlap"),
                                ("node 3 velocity nan is not finite", "non-finite"),
                                ("assembly kinetic + strain energy (J) 5 > 4 grew", "energy growth"),
-                               ("node 9 displacement per cycle 0.3 > 0.1", "node speed")):
+                               ("node 9 displacement per cycle 0.3 > 0.1", "node speed"),
+                               ("ball 309 (omega dt)^2 of its motion 2.16 > 2 (over cycles 29790-29800 its velocity "
+                                "reverses from cycle to cycle)", "motion frequency")):
             self.assertEqual(run_classes.detector_kind(text), expected)
 
     def test_signal_timeout_exit_1_without_diagnostic_and_odd_codes(self):

@@ -11,6 +11,7 @@
 #include "demfdm/dem/contact_report.hpp"
 #include "demfdm/dem/energy_budget.hpp"
 #include "demfdm/dem/model_settings.hpp"
+#include "demfdm/dem/motion_frequency.hpp"
 #include "demfdm/dem/motion_integrator.hpp"
 #include "demfdm/dem/neighbour_list.hpp"
 #include "demfdm/dem/wall_contact_kernel.hpp"
@@ -93,10 +94,11 @@ class Model {
   // Mean |net force| over balls (contact + body forces) / mean |contact force| over contacts (PFC's ratio).
   double unbalanced_force_ratio();
 
-  // Marks the neighbour list stale and restarts the energy-growth reference (after editing state by hand).
+  // Marks the neighbour list stale and restarts the energy-growth reference and the motion-frequency window
+  // (after editing state by hand).
   void invalidate_neighbours() {
     needs_rebuild_ = true;
-    reset_energy_reference();
+    reset_stability_references();
   }
   const NeighbourList& neighbours() const { return list_; }
   const WallContactList& wall_contacts() const { return wall_contacts_; }
@@ -118,12 +120,17 @@ class Model {
   void account_forces(const ForcePhase& f);
   void check_motion(const MotionResult& motion) const;
   void check_overlaps(const ForcePhase& f) const;
-  void check_energy_if_due();
+  void check_stability_if_due();
+  void sample_motion_frequency_if_due();
+  void check_motion_frequency();
   double reevaluated_net_force_sum();
   double pending_net_force_sum() const;
   void measure_wall_groups();
   void check_energy_growth();
-  void reset_energy_reference() { energy_reference_valid_ = false; }
+  void reset_stability_references() {
+    energy_reference_valid_ = false;
+    motion_frequency_.clear();
+  }
 
   ModelSettings settings_;
   std::vector<BallMaterial> ball_materials_;
@@ -154,6 +161,7 @@ class Model {
   bool energy_reference_valid_ = false;
   double energy_reference_ = 0.0;       // kinetic + strain at the last check
   double energy_work_reference_ = 0.0;  // external work done up to the last check
+  MotionFrequencyWindow motion_frequency_;  // the balls' velocities over the cycles before the next check
 };
 
 }  // namespace demfdm::dem

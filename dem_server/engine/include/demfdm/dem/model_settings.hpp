@@ -16,7 +16,8 @@ struct ModelSettings {
   bool spatial_sort = true;                 // reorder balls by cell at each rebuild (memory locality)
   ContactFeatures features;
   double max_overlap_ratio = 0.1;           // overlap / smaller radius above which the run is unstable
-  std::uint32_t stability_check_interval = 100;  // cycles between energy-growth checks
+  std::uint32_t stability_check_interval = 100;  // cycles between the energy-growth and motion-frequency checks
+                                                 // (0: neither; the frequency needs at least 11)
   double energy_growth_tolerance = 0.05;    // growth of kinetic + strain energy beyond the external work between
                                             // two checks, relative to the energy at the first
 };
