@@ -11,6 +11,7 @@
 #include <string>
 
 #include "demfdm/dem/model.hpp"
+#include "demfdm/dem/motion_frequency.hpp"
 #include "demfdm/dem/random_stream.hpp"
 #include "packing_file.hpp"
 
@@ -28,6 +29,7 @@ struct Variant {
   bool rotation = true, shear = true, rolling = false, viscous = true, energy = false, spatial_sort = true;
   bool shuffled = false;  // add the balls in a random order (the packing files are already spatially ordered)
   double local_damping = 0.0;
+  bool stability_checks = true;  // the periodic checks (with gravity and no energy tracking: the motion frequency)
 };
 
 Model make_model(const Packing& p, int tiles, const Variant& v) {
@@ -42,6 +44,7 @@ Model make_model(const Packing& p, int tiles, const Variant& v) {
   s.features.rolling = v.rolling;
   s.features.viscous = v.viscous;
   s.features.energy = v.energy;
+  if (!v.stability_checks) s.stability_check_interval = 0;
   BallMaterial ball;
   ball.density = 100.0;  // kg/m^2 with unit thickness: m = 100 pi r^2
   ball.kn = 2e6;         // in series: 1e6 per contact
@@ -106,6 +109,23 @@ void BM_Pack20k_Shuffled(benchmark::State& s) { run_bench(s, "pack20k.txt.gz", 1
 void BM_Pack20k_ShuffledNoSpatialSort(benchmark::State& s) {
   run_bench(s, "pack20k.txt.gz", 1, {.spatial_sort = false, .shuffled = true}, 500);
 }
+void BM_Pack20k_NoStabilityChecks(benchmark::State& s) {
+  run_bench(s, "pack20k.txt.gz", 1, {.stability_checks = false}, 500);
+}
+
+// The motion-frequency detector's sampling pass alone over the 20k packing; a check interval of N cycles runs it
+// 11 times (and one evaluation pass) per N cycles: share = 11 x this / (N x BM_Pack20k_Reference).
+void BM_MotionFrequencySample20k(benchmark::State& s) {
+  Model m = make_model(packing("pack20k.txt.gz"), 1, {});
+  m.run(500);
+  MotionFrequencyWindow w;
+  for (auto _ : s) {
+    if (w.samples > 10) w.clear();
+    sample_motion_frequency(m.balls(), true, w);
+    benchmark::DoNotOptimize(w.change.data());
+  }
+  s.SetItemsProcessed(static_cast<std::int64_t>(s.iterations()) * static_cast<std::int64_t>(m.balls().size()));
+}
 
 // What a cycle costs that does not scale with the balls: a few of the 20k packing's lowest balls in the same box
 // and model. The feature variants are dispatched once per cycle to a compile-time instantiation, so a feature
@@ -149,6 +169,8 @@ BENCHMARK(BM_Pack20k_Energy)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_LocalDamping)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_Shuffled)->Iterations(3000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack20k_ShuffledNoSpatialSort)->Iterations(3000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Pack20k_NoStabilityChecks)->Iterations(3000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MotionFrequencySample20k)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FixedCostPerCycle)->Iterations(200000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
