@@ -25,7 +25,8 @@ exit codes: 0 no run in a must-never class; 1 some run is; 2 usage error."""
 CSV_COLUMNS = ("name", "sweep", "engine", "baseline", "time_step_safety", "beyond_critical", "force_timestep", "wall_kn",
                "ball_kn", "clay_young", "stiffness_ratio", "footing_velocity", "distortion", "target_settlement",
                "class", "detail", "exit_code", "dem_exit", "fdm_exit", "diagnostic", "wall_time_s", "cycles",
-               "stress_total_Pa", "stress_column_Pa", "stress_total_vs_baseline", "stress_column_vs_baseline")
+               "stress_total_Pa", "stress_column_Pa", "stress_total_vs_baseline", "stress_column_vs_baseline",
+               "stress_total_mean_Pa", "stress_total_mean_vs_baseline", "stress_column_mean_vs_baseline")
 
 
 def knob_values(case, scenario):
@@ -65,6 +66,8 @@ def _row(result, baseline):
     s = result.summary
     total = run_case.finite_or_blank(s.get("stress_total_Pa"))
     column = run_case.finite_or_blank(s.get("stress_column_Pa"))
+    total_mean = run_case.finite_or_blank(s.get("stress_total_mean_Pa"))
+    column_mean = run_case.finite_or_blank(s.get("stress_column_mean_Pa"))
     return {
         "name": result.case.name, "sweep": result.case.sweep, "baseline": int(result.case.baseline),
         **result.knobs,
@@ -79,13 +82,18 @@ def _row(result, baseline):
         # physics of a stiffer grain or a faster footing, or the error of a larger step).
         "stress_total_vs_baseline": _relative(total, baseline.get("stress_total_Pa")),
         "stress_column_vs_baseline": _relative(column, baseline.get("stress_column_Pa")),
+        # The same over the second half of the settlement (stress_mean.py): the final column stress is one
+        # sample of a noisy signal, the mean is what a larger step moves systematically.
+        "stress_total_mean_Pa": total_mean,
+        "stress_total_mean_vs_baseline": _relative(total_mean, baseline.get("stress_total_mean_Pa")),
+        "stress_column_mean_vs_baseline": _relative(column_mean, baseline.get("stress_column_mean_Pa")),
     }
 
 
 def write_csv(path, results):
     baseline = next((r for r in results if r.case.baseline and r.run_class == run_classes.STABLE), None)
-    reference = {k: run_case.finite_or_blank(baseline.summary.get(k)) or None
-                 for k in ("stress_total_Pa", "stress_column_Pa")} if baseline else {}
+    keys = ("stress_total_Pa", "stress_column_Pa", "stress_total_mean_Pa", "stress_column_mean_Pa")
+    reference = {k: run_case.finite_or_blank(baseline.summary.get(k)) or None for k in keys} if baseline else {}
     with open(path, "w", newline="", encoding="utf-8") as f:
         writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS)
         writer.writeheader()

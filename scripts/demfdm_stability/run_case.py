@@ -114,6 +114,20 @@ def _h5_checker(setup, engine):
     return check
 
 
+def _stress_means(setup, run_dir):
+    """The mean footing stresses over the second half of the settlement (stress_mean.py), {} when unknown."""
+    results = os.path.join(run_dir, "results.h5")
+    if not setup.check_python or not os.path.exists(results):
+        return {}
+    script = os.path.join(os.path.dirname(os.path.realpath(__file__)), "stress_mean.py")
+    try:
+        done = subprocess.run([setup.check_python, script, results], capture_output=True, text=True, timeout=120)
+        value = json.loads(done.stdout) if done.returncode == 0 else {}
+    except (OSError, subprocess.TimeoutExpired, ValueError):
+        return {}
+    return value if isinstance(value, dict) else {}
+
+
 def _command(case, setup, scenario_path, run_dir):
     if case.engine == "coupled":
         return [os.path.join(setup.repo_root, "scripts", "demfdm"), "run", scenario_path, "--out", run_dir,
@@ -163,7 +177,7 @@ def run(case, setup, out_dir):
         dem_exit, fdm_exit = classify.side_exit_codes(run_dir)
     else:
         dem_exit, fdm_exit = (code, None) if case.engine == "dem" else (None, code)
-    summary = _summary(run_dir) if code == 0 and coupled else {}
+    summary = {**_summary(run_dir), **_stress_means(setup, run_dir)} if code == 0 and coupled else {}
     return CaseResult(case, setup.knob_values(case, scenario), run_class, detail, diagnostic, code, dem_exit,
                       fdm_exit, wall_time, summary)
 

@@ -99,8 +99,9 @@ def main(argv):
         classes |= scatter_by_class(ax, map_rows, lambda r: number(r["time_step_safety"]),
                                     lambda r: number(r["stiffness_ratio"]), annotate=False)
         for r in map_rows:
-            # How far a stable run's final footing stress is from the baseline's (x 1.00 = the same).
-            ratio = number(r.get("stress_total_vs_baseline"))
+            # How far a stable run's footing stress is from the baseline's (x 1.00 = the same): the mean over the
+            # second half of the settlement (the final value is one sample of a noisy signal), else the final.
+            ratio = number(r.get("stress_total_mean_vs_baseline") or r.get("stress_total_vs_baseline"))
             if r["class"] == "stable" and math.isfinite(ratio) and abs(ratio - 1.0) > 0.05:
                 ax.annotate(f"x{ratio:.2f}", (number(r["time_step_safety"]), number(r["stiffness_ratio"])),
                             textcoords="offset points", xytext=(-8, 7), fontsize=6, color="tab:green")
@@ -112,7 +113,7 @@ def main(argv):
         ax.margins(x=0.06, y=0.14)  # room for the labels of the top row
         ax.set_xlabel("coupling.time_step_safety (2 = DEM critical step)")
         ax.set_ylabel("dem.wall.kn / (clay E x 1 m)")
-        ax.set_title("time step x stiffness ratio (xN: footing stress / baseline)", fontsize=10)
+        ax.set_title("time step x stiffness ratio (xN: mean footing stress / baseline)", fontsize=10)
     for title, sweeps, column, label, log in panels:
         ax = flat[k]
         k += 1

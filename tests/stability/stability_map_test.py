@@ -142,6 +142,25 @@ class Classifier(unittest.TestCase):
             self.assertIn(c, run_classes.MUST_NEVER)
 
 
+    def test_stress_means_over_the_second_half_of_the_settlement(self):
+        # Stresses linear in the settlement s (0.005 ... 1.995 mm every 0.01 mm): the second half, s > 0.9975 mm,
+        # is 1.005 ... 1.995 mm, whose mean is the value at 1.5 mm.
+        import h5py
+        import numpy as np
+        sys.path.insert(0, os.path.join(SOURCE, "scripts", "demfdm_stability"))
+        import stress_mean
+        path = os.path.join(self.dir, "results.h5")
+        s = (np.arange(200) + 0.5) * 1e-5
+        with h5py.File(path, "w") as f:
+            f["history/settlement"] = s
+            f["history/stress_total"] = 4e7 * s
+            f["history/stress_column"] = 1e8 * s + 1.0
+        means = stress_mean.second_half_means(path)
+        self.assertAlmostEqual(means["stress_total_mean_Pa"], 4e7 * 1.5e-3, delta=1e-6)
+        self.assertAlmostEqual(means["stress_column_mean_Pa"], 1e8 * 1.5e-3 + 1.0, delta=1e-6)
+        self.assertEqual(stress_mean.main([os.path.join(self.dir, "missing.h5")]), 2)
+
+
 class Runner(unittest.TestCase):
     """run_case.run on stand-in servers that hang, crash, print NaN or report an instability: the map's own
     timeout, signal and output checks, which the real servers (rightly) never exercise."""
