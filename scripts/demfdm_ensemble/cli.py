@@ -52,8 +52,12 @@ def headline(document):
     """One line: K, n with its band, the improvement factor, the verdict."""
     n = document.get("stress_concentration_ratio")
     text = f"K = {document['packings']} packing(s) at {1e3 * document['final_settlement_m']:.2f} mm"
-    if n:
+    if n and n.get("mean") is not None:
         text += f": n = {n['mean']:.3g} +- {n['half_width']:.2g} (95 %)"
+    column = document.get("stress_column_Pa")
+    if (not n or n.get("mean") is None) and column and column.get("mean") is not None:
+        # A column-only footing covers no clay: no n, the column's own stress instead.
+        text += f": column stress {column['mean'] / 1e3:.1f} +- {column['half_width'] / 1e3:.2g} kPa (95 %)"
     factor = document.get("improvement_factor")
     if factor and factor.get("mean") is not None:
         text += f", improvement factor {factor['mean']:.3g} +- {factor['half_width']:.2g}"

@@ -215,6 +215,40 @@ def write_history(path, history, title="synthetic cell"):
             g.create_dataset(k, data=v)
 
 
+class ColumnOnlyEnsemble(unittest.TestCase):
+    """A column-only footing covers no clay: the packings' stress_clay is NaN, so there is no n. The rule is then on
+    the column's stress: three packings of column slopes 1.00, 1.05, 1.10 x 30 MPa/m (mean 1.05, s 0.05: half width
+    4.303 x 0.05 / sqrt(3) = 0.124, 11.8 % of the mean) stop at a target of 0.15 and go on at 0.10."""
+
+    def setUp(self):
+        self.out = os.path.join(ARGS.work_dir, "ensemble_column_only")
+        shutil.rmtree(self.out, ignore_errors=True)
+        os.makedirs(self.out)
+        with open(os.path.join(self.out, "packings.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["variant", "dem.seed", "final_settlement_m", "cycles", "wall_time_s", "exit_code", "completion"])
+            for seed, factor in ((1, 1.00), (2, 1.05), (3, 1.10)):
+                w.writerow([f"seed-{seed}", seed, 0.01, 100, 1.5, 0, "complete"])
+                h = linear_history(0.01, 50, 30e6 * factor, 30e6 * factor, 0.0)
+                h["stress_clay"] = np.full_like(h["settlement"], np.nan)
+                write_history(os.path.join(self.out, "packings", f"seed-{seed}", "results.h5"), h)
+
+    def verdict(self, target):
+        cli = modules()[0]
+        self.assertEqual(cli.main([self.out, "--min-packings", "3", "--max-packings", "10", "--target-half-width",
+                                   str(target)]), 0)
+        with open(os.path.join(self.out, "summary.json")) as f:
+            return json.load(f)
+
+    def test_the_rule_is_on_the_columns_stress(self):
+        summary = self.verdict(0.15)
+        rule = summary["stopping_rule"]
+        self.assertEqual(rule["quantity"], "stress_column")
+        self.assertAlmostEqual(rule["half_width_ratio"], 4.303 * 0.05 / math.sqrt(3.0) / 1.05, delta=1e-3)
+        self.assertTrue(rule["stop"] and rule["met"])
+        self.assertFalse(self.verdict(0.10)["stopping_rule"]["stop"])
+
+
 class EnsembleResults(unittest.TestCase):
     """Three packings with n = 2, 3, 4 throughout (column 2, 3, 4 x the clay), one failed packing that is left
     out, an untreated cell carrying 0.9 of the clay stress of the first packing."""
