@@ -149,8 +149,11 @@ def supervise(dem, fdm, io_timeout, stops, console, extra_process=None, on_tick=
             first_exit = now
         cause = root_cause(sides, last_error)
         if term_at is None:
+            # failed_at is None for a side that exited between this tick's failure scan and root_cause's poll: it
+            # is stamped on the next tick (measured: a TypeError here when the FDM side's set-up failed at once).
             if (cause is not None and cause.poll() is not None and interrupt_at is None
-                    and now - cause.failed_at > PEER_FAILURE_GRACE_S and not is_consequence(cause, last_error)):
+                    and cause.failed_at is not None and now - cause.failed_at > PEER_FAILURE_GRACE_S
+                    and not is_consequence(cause, last_error)):
                 terminate(alive, f"the {cause.label.upper()} side failed first ({describe_exit(cause)}): ending "
                                  f"{alive[0].name} now rather than after its io-timeout")
             elif first_exit is not None and now - first_exit > grace:

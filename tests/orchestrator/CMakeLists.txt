@@ -5,7 +5,7 @@ set(demfdm_orchestrator_scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch)
 file(MAKE_DIRECTORY ${demfdm_orchestrator_scratch})
 
 set(demfdm_orchestrator_tests
-  ScenarioTomlTest ProgressDisplayTest MockRunTest PeerLossTest HungPeerTest InterruptTest BadInputTest
+  ScenarioTomlTest ProgressDisplayTest SupervisorTest MockRunTest PeerLossTest HungPeerTest InterruptTest BadInputTest
   ServerValidationTest TableOwnershipTest ProgressRunTest TerminalProgressTest ResumeTest OrphanTest PlotStepTest)
 foreach(test_class IN LISTS demfdm_orchestrator_tests)
   add_test(NAME orchestrator.${test_class}
@@ -19,7 +19,8 @@ endforeach()
 # These two also launch a run as one mpirun job (--transport mpi).
 set_tests_properties(orchestrator.MockRunTest orchestrator.PeerLossTest PROPERTIES LABELS mpi)
 # These two call the orchestrator's pure parts in process: nothing is started.
-set_tests_properties(orchestrator.ScenarioTomlTest orchestrator.ProgressDisplayTest PROPERTIES LABELS unit)
+set_tests_properties(orchestrator.ScenarioTomlTest orchestrator.ProgressDisplayTest orchestrator.SupervisorTest
+                     PROPERTIES LABELS unit)
 
 # The contract with our own servers, where they are built in this tree.
 if(TARGET dem_server AND TARGET fdm_server AND TARGET continuum_column)

@@ -244,6 +244,56 @@ class RecordingConsole:
         pass
 
 
+class FakeSide:
+    """A side for the supervisor: exits with `code` once poll() has been asked `alive_polls` times (a process that
+    ends between two of the supervisor's polls in one tick), or when signalled."""
+
+    def __init__(self, name, label, code, alive_polls):
+        self.name, self.label, self.code, self.alive_polls = name, label, code, alive_polls
+        self.polls = 0
+        self.failed_at = None
+        self.killed_by_us = False
+        self.note = None
+        self.pid = 1
+
+    def poll(self):
+        self.polls += 1
+        return None if self.polls <= self.alive_polls else self.code
+
+    def send_signal(self, signum):
+        self.code = -int(signum)
+        self.alive_polls = 0
+
+
+class SupervisorTest(unittest.TestCase):
+    """The supervisor's tick, in process, with fake sides and a fake clock."""
+
+    def test_a_side_ending_within_a_tick_is_not_a_crash(self):
+        # Measured on CI: the FDM side's set-up failed at once; its exit landed between the tick's failure scan
+        # (failed_at left None) and root_cause's poll, and `now - cause.failed_at` raised a TypeError.
+        sys.path.insert(0, os.path.dirname(os.path.abspath(CONFIG.demfdm)))
+        import demfdm_orchestrator.supervisor as supervisor
+        dem = FakeSide("dem_server", "dem", 0, alive_polls=10 ** 9)
+        fdm = FakeSide("fdm_server", "fdm", 1, alive_polls=1)  # None to the failure scan, 1 from then on
+        now = [0.0]
+
+        def clock():
+            now[0] += 0.5
+            return now[0]
+
+        class Stops:
+            count = 0
+
+        notes = []
+        console = argparse.Namespace(note=notes.append)
+        interrupted = supervisor.supervise(dem, fdm, 1.0, Stops(), console, clock=clock)
+        self.assertFalse(interrupted)
+        self.assertIsNotNone(fdm.failed_at)
+        self.assertTrue(dem.killed_by_us)  # ended as the root cause's peer after the grace, not after its io-timeout
+        self.assertTrue(any("failed first" in n for n in notes), notes)
+        self.assertIs(supervisor.root_cause((dem, fdm), lambda side: None), fdm)
+
+
 class ProgressDisplayTest(unittest.TestCase):
     def setUp(self):
         _, _, self.progress, _ = load_package()
